@@ -1,0 +1,20 @@
+# rollnoise: the study as a Snakemake workflow. Thin on purpose: config, schema, rules.
+from snakemake.utils import min_version, validate
+
+min_version("8.20")
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/mesh.smk"
+include: "workflow/rules/matrices.smk"
+include: "workflow/rules/modes.smk"
+
+
+rule all:
+    input:
+        all_outputs(),

@@ -1,0 +1,88 @@
+# The default study: Knuth et al. (2023), "Effects of rotation on the rolling noise radiated by
+# wheelsets in high-speed railways". All values SI unless the key names another unit.
+# Every key is described in workflow/schemas/config.schema.yaml.
+
+study:
+  name: knuth2023
+  wheels: [straight_web, curved_web, wheelset]
+  models: [nonrotating, moving_load, eulerian, eulerian_stress_stiffening, moving_load_rotating_frame]
+  speeds_kmh: [10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160, 170, 180,
+               190, 200, 210, 220, 230, 240, 250, 260, 270, 280, 290, 300, 310, 320, 330, 340,
+               350, 360, 370, 380, 390, 400, 410, 420, 430, 440, 450, 460, 470, 480, 490, 500]
+  campbell_speeds_kmh: [0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120, 130, 140, 150, 160,
+                        170, 180, 190, 200, 210, 220, 230, 240, 250, 260, 270, 280, 290, 300, 310,
+                        320, 330, 340, 350, 360, 370, 380, 390, 400, 410, 420, 430, 440, 450, 460,
+                        470, 480, 490, 500]
+
+# wheel name -> profile file (config/wheels/{wheel}.yaml unless given here)
+wheels_dir: config/wheels
+
+frequency:
+  min_hz: 10.0
+  max_hz: 10000.0
+  step_hz: 0.1
+
+material:            # steel; the paper's "2.1 GPa" is a typo for 2.1e+11 Pa
+  youngs_modulus: 2.1e+11
+  poisson_ratio: 0.3
+  density: 7850.0
+
+mesh:
+  max_size: 0.01     # m, largest element edge (paper: 1 cm)
+
+harmonics:
+  max: 10            # |n| <= max
+
+modes:
+  fmax_hz: 15000.0   # keep every non-rotating mode below this (1.5 x the analysis maximum)
+
+damping:             # modal damping ratios, paper eq. (25)
+  n0: 1.0e-3
+  n1: 1.0e-2
+  n_ge2: 1.0e-4
+
+# Paper Table 1. Rail properties per unit length; pad and ballast per sleeper (support spacing).
+track:
+  support_spacing: 0.6          # m
+  sleeper_mass: 140.0           # kg, half sleeper
+  rail_mass_per_length: 60.0    # kg/m
+  rail_shear_stiffness: 6.17e+8  # N, G*A
+  rail_shear_coefficient: 0.4   # kappa
+  rail_loss_factor: 0.02
+  pad_loss_factor: 0.2
+  cross_factor: 0.2             # model assumption: Y_vl = c*sqrt(Y_v*Y_l) (TWINS factor not confirmed)
+  vertical:
+    rail_bending_stiffness: 6.42e+6   # N m^2
+    rail_rotational_inertia: 0.24    # kg m (rho*I)
+    pad_stiffness: 2.5e+8             # N/m per sleeper
+    ballast_stiffness: 2.0e+8         # N/m per half sleeper
+    ballast_loss_factor: 1.0
+  lateral:
+    rail_bending_stiffness: 1.07e+6
+    rail_rotational_inertia: 0.04
+    pad_stiffness: 5.0e+7
+    ballast_stiffness: 3.5e+7
+    ballast_loss_factor: 2.0
+
+contact:
+  load: 5.0e+4                   # N per wheel
+  rail_head_radius: 0.3         # m, transverse radius of the rail head (model assumption)
+  wheel_transverse_radius: .inf # m, transverse radius of the wheel tread (conical: infinite)
+  creep_coefficient_c22: 4.11   # Kalker C22 for nu = 0.3, a/b = 1.28
+  filter:
+    method: dprs                # dprs | analytic
+    lateral_correlation: fully_correlated   # fully_correlated | isotropic
+    correlation_length: null    # m, for isotropic
+    grid: 41                    # springs per patch axis
+
+roughness:
+  spectrum: iso3095_2013        # iso3095_2013 | file
+  file: null                    # CSV: wavelength_m, level_db (dB re 1 um)
+  extrapolation: constant       # constant end levels outside 40-0.315 cm
+
+radiation:
+  model: efficiency             # efficiency (eq. 36 with BEM sigma) | modal (radiation resistance)
+  table: null                   # CSV of user sigma_r,n / sigma_z,n instead of the BEM
+  air_density: 1.2
+  sound_speed: 343.0
+  elements_per_wavelength: 6

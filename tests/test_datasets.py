@@ -1,0 +1,56 @@
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rollnoise import datasets
+
+
+def _labelled(ds):
+    for v in ds.data_vars:
+        ds[v].attrs.update(units="1", long_name=v)
+    return ds
+
+
+def test_complex_and_sparse_pattern_round_trip_bit_identical(tmp_path):
+    rng = np.random.default_rng(1)
+    ds = _labelled(xr.Dataset({
+        "row": ("nnz", rng.integers(0, 1000, 500)),
+        "col": ("nnz", rng.integers(0, 1000, 500)),
+        "K": ("nnz", rng.standard_normal(500)),
+        "H": (("n", "f"), rng.standard_normal((3, 7)) + 1j * rng.standard_normal((3, 7))),
+    }, coords={"n": [0, 1, 2]}))
+    path = datasets.write(ds, tmp_path / "x.nc", config_slice={"a": 1}, inputs=())
+    back = datasets.read(path)
+    for v in ds.data_vars:
+        assert back[v].dtype == ds[v].dtype
+        np.testing.assert_array_equal(back[v].values, ds[v].values)
+    # plain xarray reads it too
+    with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as plain:
+        np.testing.assert_array_equal(plain["H"].values, ds["H"].values)
+
+
+def test_provenance_attributes(tmp_path):
+    src = tmp_path / "in.txt"
+    src.write_text("hello")
+    ds = _labelled(xr.Dataset({"a": ("x", np.arange(3.0))}))
+    back = datasets.read(datasets.write(ds, tmp_path / "p.nc", {"b": [1, 2]}, [src]))
+    for key in datasets.PROVENANCE_KEYS:
+        assert key in back.attrs, key
+    assert json.loads(back.attrs["config_slice"]) == {"b": [1, 2]}
+    assert json.loads(back.attrs["inputs"])[0]["sha256"] == datasets.sha256_file(src)
+
+
+def test_unlabelled_variable_is_refused_and_nothing_written(tmp_path):
+    ds = xr.Dataset({"a": ("x", np.arange(3.0))})
+    with pytest.raises(ValueError, match="units"):
+        datasets.write(ds, tmp_path / "bad.nc")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_failed_write_leaves_no_file(tmp_path):
+    ds = _labelled(xr.Dataset({"a": ("x", np.array([object(), object()]))}))
+    with pytest.raises(Exception):
+        datasets.write(ds, tmp_path / "obj.nc")
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,37 @@
+# Helpers shared by all rules: config slices (params), library code a rule depends on (inputs),
+# and the list of final outputs of the study.
+import os
+
+from rollnoise.config import check_config
+
+SRC = "src/rollnoise"
+WHEELS = config["study"]["wheels"]
+RESULTS = config.get("results_dir", "results")
+
+check_config(config, source=", ".join(map(str, workflow.overwrite_configfiles or ["config/config.yaml"])))
+
+
+def cfg(*keys):
+    """The slice of config named by top-level keys: a rule's params, so a change reruns it."""
+    return {key: config[key] for key in keys}
+
+
+def code(*modules):
+    """Library modules a rule imports (transitively), as inputs: editing one reruns the rule."""
+    return [f"{SRC}/{m}.py" for m in (*modules, "datasets", "__init__")]
+
+
+def wheel_file(wildcards):
+    return os.path.join(config.get("wheels_dir", "config/wheels"), f"{wildcards.wheel}.yaml")
+
+
+def all_outputs():
+    out = []
+    for wheel in WHEELS:
+        out += [
+            f"{RESULTS}/{wheel}/modes.nc",
+            f"{RESULTS}/tables/natural_frequencies_{wheel}.csv",
+            f"{RESULTS}/figures/mesh_{wheel}.png",
+            f"{RESULTS}/figures/mode_shapes_{wheel}.png",
+        ]
+    return out
