@@ -51,6 +51,6 @@ def test_unlabelled_variable_is_refused_and_nothing_written(tmp_path):
 
 def test_failed_write_leaves_no_file(tmp_path):
     ds = _labelled(xr.Dataset({"a": ("x", np.array([object(), object()]))}))
-    with pytest.raises(Exception):
+    with pytest.raises((TypeError, ValueError)):
         datasets.write(ds, tmp_path / "obj.nc")
     assert list(tmp_path.iterdir()) == []
