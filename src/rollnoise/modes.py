@@ -1,0 +1,264 @@
+"""Non-rotating modal basis per harmonic n ≥ 0 and its modal projections (paper §2.3).
+
+For each n the real "tilde" eigenproblem S^H K(n) S φ̃ = ω² M φ̃ (u_θ = i ũ_θ, see
+docs/architecture.md) is solved by sparse shift-invert Lanczos on the constrained system.
+Stored shapes are real tilde vectors, mass-normalised (φ̃ᵀ M φ̃ = 1), with a deterministic sign
+(largest-magnitude component positive). The physical harmonic-n shape is
+φ_n = (φ̃_r, i φ̃_θ, φ̃_z); the −n basis is its complex conjugate with the same frequencies,
+and every modal matrix of −n is the complex conjugate of the stored +n one.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+import xarray as xr
+
+from rollnoise import fe
+
+LABELS = np.array(fe.COMPONENTS)
+RADIAL_TAGS = ("tread",)
+AXIAL_TAGS = ("web_face", "rim_face")
+SHIFT_HZ = 1.0  # shift-invert at σ = −(2π·1 Hz)²: K − σM is definite even with rigid modes
+
+
+def frequencies_hz(eigenvalues: np.ndarray) -> np.ndarray:
+    """f = sign(λ)·√|λ| / 2π; negative only for rounding-level rigid-body eigenvalues."""
+    return np.sign(eigenvalues) * np.sqrt(np.abs(eigenvalues)) / (2 * np.pi)
+
+
+def _eigen(K, M, k: int, wheel: str, n: int):
+    """k lowest eigenpairs of K φ = λ M φ (sparse shift-invert, dense for tiny systems)."""
+    size = K.shape[0]
+    if size <= max(2 * k + 2, 200):
+        vals, vecs = sla.eigh(K.toarray(), M.toarray())
+        return vals[:k], vecs[:, :k]
+    sigma = -(2 * np.pi * SHIFT_HZ) ** 2
+    v0 = np.random.default_rng(12345).standard_normal(size)
+    try:
+        vals, vecs = spla.eigsh(K.tocsc(), k=k, M=M.tocsc(), sigma=sigma, which="LM", v0=v0,
+                                ncv=min(size, max(2 * k + 1, k + 32)))
+    except spla.ArpackNoConvergence as exc:
+        vals, vecs = exc.eigenvalues, exc.eigenvectors
+        warnings.warn(f"{wheel}, n = {n}: only {vals.size} of {k} modes converged",
+                      stacklevel=3)
+    order = np.argsort(vals)
+    return vals[order], vecs[:, order]
+
+
+def _mass_normalise(vecs: np.ndarray, M) -> np.ndarray:
+    vecs = vecs / np.sqrt(np.einsum("ij,ij->j", vecs, M @ vecs))
+    big = np.argmax(np.abs(vecs), axis=0)
+    return vecs * np.sign(vecs[big, np.arange(vecs.shape[1])])
+
+
+def _solve_harmonic(mats, n: int, k: int, fmax: float, wheel: str, grow: bool):
+    """Modes of harmonic n: at least every mode below fmax (when grow) and at least k modes."""
+    T = fe.constraint_basis(mats, n, "tilde")
+    K = (T.T @ fe.stiffness(mats, n, form="tilde", constrained=False) @ T).tocsr()
+    M = (T.T @ fe.matrix(mats, "M") @ T).tocsr()
+    k = min(k, K.shape[0] - 2)
+    while True:
+        vals, vecs = _eigen(K, M, k, wheel, n)
+        f = frequencies_hz(vals)
+        if not grow or f.size < k or f[-1] >= fmax or k >= K.shape[0] - 2:
+            break
+        estimate = int(np.ceil(1.2 * k * (fmax / max(f[-1], 1.0)) ** 2)) + 4
+        k = min(max(estimate, k + 8), K.shape[0] - 2)
+    return f, T @ vecs
+
+
+def surface_operator(mesh: xr.Dataset, tags, n_dof: int, order: int = 4):
+    """Normal-displacement operator on tagged boundary edges: P (qp × dof), weights 2π r ds.
+
+    Outward normal (dz/ds, −dr/ds) of counter-clockwise edges (mesh contract); nodes
+    (start, end, middle) at s = −1, 1, 0 of a quadratic edge.
+    """
+    meanings = mesh["edge_tag"].attrs["flag_meanings"].split()
+    values = np.asarray(mesh["edge_tag"].attrs["flag_values"]).tolist()
+    codes = [values[meanings.index(t)] for t in tags if t in meanings]
+    edges = mesh["boundary_edges"].values[np.isin(mesh["edge_tag"].values, codes)]
+    s, w = fe.gauss_legendre(order)
+    N = np.stack([s * (s - 1) / 2, s * (s + 1) / 2, 1 - s**2], axis=1)  # (q, 3)
+    dN = np.stack([s - 0.5, s + 0.5, -2 * s], axis=1)
+    r, z = mesh["r"].values[edges], mesh["z"].values[edges]  # (edge, 3)
+    rq, drds, dzds = r @ N.T, r @ dN.T, z @ dN.T  # (edge, q)
+    ds = np.hypot(drds, dzds)
+    nr, nz = dzds / ds, -drds / ds
+    weight = (2 * np.pi * rq * ds * w).ravel()
+    rows = np.repeat(np.arange(weight.size), 3).reshape(-1, 3)  # (qp, 3 nodes)
+    Nq = np.broadcast_to(N[None], (edges.shape[0], *N.shape)).reshape(-1, 3)
+    nodes = np.repeat(edges[:, None, :], order, axis=1).reshape(-1, 3)
+    P = sp.csr_matrix((np.concatenate([(Nq * nr.ravel()[:, None]).ravel(),
+                                       (Nq * nz.ravel()[:, None]).ravel()]),
+                       (np.concatenate([rows.ravel()] * 2),
+                        np.concatenate([(3 * nodes).ravel(), (3 * nodes + 2).ravel()]))),
+                      shape=(weight.size, n_dof))
+    return P, weight
+
+
+def face_path(mesh: xr.Dataset) -> np.ndarray:
+    """Nodes of a radial path over one web/rim face, sorted by r (for nodal circles).
+
+    The path is the set of nodes of web_face and rim_face boundary edges whose outward normal
+    points to +z (n_z > 0.7), restricted to ±0.2 m in z around the web-centre node so that a
+    wheelset contributes one wheel only.
+    """
+    meanings = mesh["edge_tag"].attrs["flag_meanings"].split()
+    values = np.asarray(mesh["edge_tag"].attrs["flag_values"]).tolist()
+    codes = [values[meanings.index(t)] for t in AXIAL_TAGS if t in meanings]
+    edges = mesh["boundary_edges"].values[np.isin(mesh["edge_tag"].values, codes)]
+    r, z = mesh["r"].values, mesh["z"].values
+    dr = r[edges[:, 1]] - r[edges[:, 0]]
+    dz = z[edges[:, 1]] - z[edges[:, 0]]
+    facing = -dr / np.hypot(dr, dz) > 0.7
+    nodes = np.unique(edges[facing])
+    if "web_centre_node" in mesh.attrs and nodes.size:
+        zc = z[int(mesh.attrs["web_centre_node"])]
+        nodes = nodes[np.abs(z[nodes] - zc) < 0.2]
+    return nodes[np.argsort(r[nodes], kind="stable")]
+
+
+def nodal_circles(uz_path: np.ndarray, threshold: float = 0.1) -> np.ndarray:
+    """Sign changes of u_z along the path (path, mode), ignoring |u_z| < threshold·max."""
+    amp = np.abs(uz_path).max(axis=0, keepdims=True)
+    sig = np.where(np.abs(uz_path) >= threshold * np.where(amp > 0, amp, 1), np.sign(uz_path), 0)
+    counts = np.zeros(uz_path.shape[1], dtype=np.int64)
+    for j in range(uz_path.shape[1]):
+        s = sig[:, j][sig[:, j] != 0]
+        counts[j] = int(np.count_nonzero(np.diff(s)))
+    return counts
+
+
+def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
+                fmax: float = 15000.0, n_initial: int = 24) -> xr.Dataset:
+    """Non-rotating modes for each n ≥ 0 with their modal projections (modes contract).
+
+    Every mode below ``fmax`` (Hz) of every n is found; every n holds the same number of modes
+    (the largest count), the extras above fmax flagged by ``below_fmax``. Warns (naming wheel
+    and n) when fewer modes converge than asked.
+    """
+    harmonics = [int(n) for n in harmonics]
+    if not harmonics or min(harmonics) < 0:
+        raise ValueError(f"modal_basis: harmonics must be a non-empty list of n >= 0 "
+                         f"(config key 'harmonics.max'), got {harmonics}")
+    if not fmax > 0:
+        raise ValueError(f"modal_basis: fmax must be positive (config key 'modes.fmax_hz'), "
+                         f"got {fmax}")
+    wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
+    n_dof = int(mats.attrs["n_dof"])
+    solved = {n: _solve_harmonic(mats, n, n_initial, fmax, wheel, grow=True) for n in harmonics}
+    count = max(int(np.count_nonzero(f < fmax)) for f, _ in solved.values())
+    count = max(count, 1)
+    for n, (f, _) in solved.items():
+        if f.size < count:
+            solved[n] = _solve_harmonic(mats, n, count, fmax, wheel, grow=False)
+    available = min(f.size for f, _ in solved.values())
+    if available < count:
+        warnings.warn(f"{wheel}: only {available} modes for some n, fewer than the {count} "
+                      f"below fmax; keeping the first {available} for every n", stacklevel=2)
+        count = available
+
+    M = fe.matrix(mats, "M")
+    G = fe.matrix(mats, "G")
+    Bc = fe.matrix(mats, "B")
+    S = fe.tilde_transform(n_dof)
+    has_kg = "Kg0" in mats
+    Pr, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
+    Pa, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
+    S_radial, S_axial = float(wr.sum()), float(wa.sum())
+    bnodes = np.unique(mesh["boundary_edges"].values)
+    path = face_path(mesh)
+    contact = int(mesh.attrs["contact_node"])
+    web_centre = int(mesh.attrs.get("web_centre_node", contact))
+    shape = (len(harmonics), count)
+    out = {k: np.zeros(shape) for k in ("f0",)}
+    gyro, cent, geom = (np.zeros((*shape, count), complex) for _ in range(3))
+    gram_r, gram_a = np.zeros((*shape, count)), np.zeros((*shape, count))
+    contact_shape = np.zeros((*shape, 2))
+    point_shape = np.zeros((*shape, 2, 3), complex)
+    boundary = np.zeros((len(harmonics), bnodes.size, 3, count))
+    kinetic = np.zeros((*shape, 3))
+    circles = np.full(shape, -1, dtype=np.int64)
+    for i, n in enumerate(harmonics):
+        f, vecs = solved[n]
+        phi = _mass_normalise(vecs[:, :count], M)
+        out["f0"][i] = f[:count]
+        physical = S @ phi
+        gyro[i] = physical.conj().T @ (G @ physical)
+        cent[i] = physical.conj().T @ (Bc @ physical)
+        if has_kg:
+            geom[i] = physical.conj().T @ (fe.geometric_stiffness(mats, n=n) @ physical)
+        for gram, P, w, area in ((gram_r, Pr, wr, S_radial), (gram_a, Pa, wa, S_axial)):
+            un = P @ phi
+            gram[i] = (un.T * w) @ un / area if area > 0 else 0.0
+        nodal = phi.reshape(-1, 3, count)
+        contact_shape[i] = nodal[contact][[0, 2]].T
+        for p, node in enumerate((contact, web_centre)):
+            point_shape[i, :, p] = (nodal[node] * np.array([1, 1j, 1])[:, None]).T
+        boundary[i] = nodal[bnodes]
+        kinetic[i] = np.einsum("ncm,ncm->mc", nodal, (M @ phi).reshape(-1, 3, count))
+        if path.size:
+            circles[i] = nodal_circles(nodal[path, 2])
+    label = LABELS[np.argmax(kinetic, axis=-1)]
+    circles[label != "axial"] = -1
+    below = out["f0"] < fmax
+
+    def var(dims, data, long_name, units, **extra):
+        return dims, data, {"long_name": long_name, "units": units, **extra}
+
+    nm, nmm = ("n", "mode"), ("n", "mode", "mode2")
+    ds = xr.Dataset(
+        {
+            "f0": var(nm, out["f0"], "non-rotating natural frequency", "Hz"),
+            "below_fmax": var(nm, below.astype(np.int8), "mode lies below fmax", "1"),
+            "gyroscopic": var(nmm, gyro, "modal gyroscopic matrix phi^H G phi (skew-Hermitian)",
+                              "1"),
+            "centrifugal": var(nmm, cent, "modal centrifugal matrix phi^H B phi", "1"),
+            "geometric_stiffness": var(
+                nmm, geom, "modal geometric stiffness phi^H K_g(n) phi for unit spin "
+                "(K_Omega = Omega^2 K_g)", "1"),
+            "contact_shape": var(("n", "mode", "direction"), contact_shape,
+                                 "mode shape at the contact node", "kg-1/2"),
+            "point_shape": var(("n", "mode", "point", "component"), point_shape,
+                               "physical mode shape (u_r, u_theta, u_z) at output points",
+                               "kg-1/2"),
+            "surface_gram_radial": var(
+                nmm, gram_r, "(1/S) integral of normal displacement products over the tread "
+                "(per unit e^{in theta} amplitude)", "kg-1"),
+            "surface_gram_axial": var(
+                nmm, gram_a, "(1/S) integral of normal displacement products over web and rim "
+                "faces (per unit e^{in theta} amplitude)", "kg-1"),
+            "boundary_shape": var(("n", "bnode", "component", "mode"), boundary,
+                                  "tilde mode shape (u_r, u_theta/i, u_z) on boundary nodes",
+                                  "kg-1/2"),
+            "kinetic_fraction": var(("n", "mode", "component"), kinetic,
+                                    "kinetic-energy fraction per direction", "1"),
+            "label": var(nm, label.astype(str), "dominant direction (kinetic energy)", "1"),
+            "nodal_circles": var(nm, circles, "nodal circles of axial modes (-1: not axial)",
+                                 "1"),
+        },
+        coords={
+            "n": ("n", np.array(harmonics), {"long_name": "harmonic (nodal diameters)",
+                                             "units": "1"}),
+            "mode": np.arange(count), "mode2": np.arange(count),
+            "direction": ["radial", "axial"], "point": ["contact", "web_centre"],
+            "component": list(fe.COMPONENTS),
+            "bnode": ("bnode", bnodes, {"long_name": "mesh node index", "units": "1"}),
+            "bnode_r": ("bnode", mesh["r"].values[bnodes], {"long_name": "radial coordinate",
+                                                            "units": "m"}),
+            "bnode_z": ("bnode", mesh["z"].values[bnodes], {"long_name": "axial coordinate",
+                                                            "units": "m"}),
+        },
+        attrs={"name": wheel, "r0": float(mesh.attrs.get("r0", np.nan)), "fmax_hz": fmax,
+               "S_radial": S_radial, "S_axial": S_axial, "contact_node": contact,
+               "web_centre_node": web_centre,
+               "normalisation": "phi^T M phi = 1 (tilde form); physical phi_n = (u_r, i u_theta, "
+                                "u_z); the -n basis is the complex conjugate",
+               "shape_form": "tilde: u_theta stored divided by i"},
+    )
+    return ds
