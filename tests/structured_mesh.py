@@ -18,7 +18,7 @@ def rectangle_mesh(r0: float, r1: float, z0: float, z1: float, nr: int, nz: int,
                    clamped: tuple[int, ...] = (), tags=("web_face", "tread", "web_face", "bore"),
                    name: str = "rectangle", contact: tuple[float, float] | None = None
                    ) -> xr.Dataset:
-    """Quad8 mesh of [r0, r1] × [z0, z1] with nr × nz elements (mesh contract of architecture.md)."""
+    """Quad8 mesh of [r0, r1] × [z0, z1], nr × nz elements (mesh contract, architecture.md)."""
     gr = np.linspace(r0, r1, 2 * nr + 1)
     gz = np.linspace(z0, z1, 2 * nz + 1)
     I, K = np.meshgrid(np.arange(2 * nr + 1), np.arange(2 * nz + 1), indexing="ij")

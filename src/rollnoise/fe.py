@@ -57,7 +57,7 @@ class Material:
                    float(material["density"]))
 
     def elasticity(self) -> np.ndarray:
-        """Matrix of elastic moduli D (paper A.10), strain order (ε_r, ε_θ, ε_z, γ_zr, γ_rθ, γ_θz)."""
+        """Elastic moduli D (paper A.10); strain order (ε_r, ε_θ, ε_z, γ_zr, γ_rθ, γ_θz)."""
         E, nu = self.E, self.nu
         c = E / ((1.0 + nu) * (1.0 - 2.0 * nu))
         D = np.zeros((6, 6))
