@@ -7,9 +7,9 @@ available, otherwise with the structured quad8 mesher of ``tests/structured_mesh
 import numpy as np
 import pytest
 from scipy import optimize, special
-from structured_mesh import rectangle_mesh
 
 from rollnoise import fe, modes
+from structured_mesh import rectangle_mesh
 
 E, NU, RHO = 2.1e11, 0.3, 7850.0
 STEEL = fe.Material(E, NU, RHO)
@@ -77,7 +77,7 @@ def test_annular_plate_first_two_modes(plate_modes, n):
     assert list(md["nodal_circles"].values[axial][:2]) == [0, 1]
 
 
-# ---- thin free ring, in-plane flexure -------------------------------------------------------------
+# ---- thin free ring, in-plane flexure ----------------------------------------------------------
 def test_free_ring_in_plane_flexure():
     R, t = 0.5, 0.01
     mesh = polygon_mesh(R - t / 2, R + t / 2, -t / 2, t / 2, t / 4, name="ring")
@@ -93,7 +93,7 @@ def test_free_ring_in_plane_flexure():
         assert f_fe == pytest.approx(f_ref, rel=0.015), n
 
 
-# ---- centrifugal stress of a thin rotating annulus (issue 3) --------------------------------------
+# ---- centrifugal stress of a thin rotating annulus (issue 3) ------------------------------------
 def test_rotating_annulus_plane_stress():
     a, b, h = 0.1, 0.4, 0.004
     mesh = polygon_mesh(a, b, -h / 2, h / 2, 0.004, name="thin_disc")

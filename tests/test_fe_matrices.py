@@ -4,9 +4,9 @@ an independent Cartesian strain-energy check of K(n) and K_g(n)."""
 import numpy as np
 import pytest
 import scipy.sparse.linalg as spla
-from structured_mesh import rectangle_mesh
 
 from rollnoise import fe
+from structured_mesh import rectangle_mesh
 
 STEEL = fe.Material(2.1e11, 0.3, 7850.0)
 
@@ -148,10 +148,14 @@ def _cartesian_energies(n, mat):
     w_el = lam * tr**2 + 2 * mu * np.einsum("ij...,ij...->...", eps, eps)
     s = _cyl_stress(Rg, Zg)
     c, si = np.cos(Tg), np.sin(Tg)
-    er, et, ez = np.array([c, si, 0 * c]), np.array([-si, c, 0 * c]), np.array([0 * c, 0 * c, 1 + 0 * c])
-    sig = (s[0] * np.einsum("i...,j...->ij...", er, er) + s[1] * np.einsum("i...,j...->ij...", et, et)
-           + s[2] * np.einsum("i...,j...->ij...", ez, ez)
-           + s[3] * (np.einsum("i...,j...->ij...", er, ez) + np.einsum("i...,j...->ij...", ez, er)))
+    zero = 0 * c
+    er, et, ez = np.array([c, si, zero]), np.array([-si, c, zero]), np.array([zero, zero, 1 + zero])
+
+    def outer(a, b):
+        return np.einsum("i...,j...->ij...", a, b)
+
+    sig = (s[0] * outer(er, er) + s[1] * outer(et, et) + s[2] * outer(ez, ez)
+           + s[3] * (outer(er, ez) + outer(ez, er)))
     w_g = np.einsum("ki...,ij...,kj...->...", grad, sig, grad)
     dv = wrz[:, :, None] * Rg * (2 * np.pi / theta.size)
     return float(np.sum(w_el * dv)), float(np.sum(w_g * dv))
