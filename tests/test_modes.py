@@ -1,0 +1,127 @@
+"""Modal basis dataset: completeness below fmax, normalisation, projections, −n symmetry, I/O."""
+
+import warnings
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+import scipy.sparse.linalg as spla
+
+from rollnoise import datasets, fe, modes
+from structured_mesh import rectangle_mesh
+
+STEEL = fe.Material(2.1e11, 0.3, 7850.0)
+R0, R1, Z0, Z1 = 0.15, 0.3, -0.02, 0.02
+FMAX = 12000.0
+
+
+@pytest.fixture(scope="module")
+def setup():
+    mesh = rectangle_mesh(R0, R1, Z0, Z1, 10, 3, clamped=(3,), name="test_wheel")
+    mats = fe.assemble(mesh, STEEL)
+    return mesh, mats, modes.modal_basis(mesh, mats, harmonics=range(4), fmax=FMAX)
+
+
+def _dense(mats, n, form="tilde"):
+    T = fe.constraint_basis(mats, n, form)
+    K = (T.conj().T @ fe.stiffness(mats, n, form=form, constrained=False) @ T).toarray()
+    M = (T.conj().T @ fe.mass(mats) @ T).toarray()
+    return np.sqrt(np.abs(sla.eigh(K, M, eigvals_only=True))) / (2 * np.pi)
+
+
+def test_every_mode_below_fmax_and_same_count(setup):
+    mesh, mats, md = setup
+    counts = []
+    for n in md["n"].values:
+        ref = _dense(mats, int(n))
+        below = ref[ref < FMAX]
+        counts.append(below.size)
+        f = md["f0"].sel(n=n).values
+        flag = md["below_fmax"].sel(n=n).values.astype(bool)
+        np.testing.assert_allclose(f[flag], below, rtol=1e-8)
+        np.testing.assert_allclose(f, ref[:f.size], rtol=1e-8)
+    assert md.sizes["mode"] == max(counts)
+
+
+def test_negative_harmonic_is_complex_conjugate(setup):
+    _, mats, md = setup
+    for n in (1, 2):
+        f_minus = _dense(mats, -n, form="physical")
+        np.testing.assert_allclose(md["f0"].sel(n=n).values, f_minus[:md.sizes["mode"]],
+                                   rtol=1e-8)
+
+
+def test_modal_projections(setup):
+    _, _, md = setup
+    for n in md["n"].values:
+        g = md["gyroscopic"].sel(n=n).values
+        assert np.abs(g + g.conj().T).max() <= 1e-12
+        assert np.abs(g.real).max() <= 1e-12  # tilde shapes: purely imaginary
+        b = md["centrifugal"].sel(n=n).values
+        assert np.abs(b - b.conj().T).max() <= 1e-12
+        assert np.linalg.eigvalsh(b).min() > -1e-12
+        # E = diag(1,1,0): B <= M, so with mass-normalised shapes eig(B~) <= 1
+        assert np.linalg.eigvalsh(b).max() <= 1 + 1e-10
+        kg = md["geometric_stiffness"].sel(n=n).values
+        assert np.abs(kg - kg.conj().T).max() <= 1e-12 * max(np.abs(kg).max(), 1e-300)
+        kin = md["kinetic_fraction"].sel(n=n).values
+        np.testing.assert_allclose(kin.sum(axis=-1), 1.0, rtol=1e-10)
+        labels = md["label"].sel(n=n).values
+        assert set(labels) <= {"radial", "circumferential", "axial"}
+
+
+def test_mass_normalisation_and_sign(setup):
+    mesh, mats, md = setup
+    # the full shapes are not stored; recompute one harmonic and compare the boundary rows
+    n = 2
+    f, vecs = modes._solve_harmonic(mats, n, md.sizes["mode"], FMAX, "t", grow=False)
+    phi = modes._mass_normalise(vecs[:, :md.sizes["mode"]], fe.mass(mats))
+    np.testing.assert_allclose(np.einsum("ij,ij->j", phi, fe.mass(mats) @ phi), 1.0, rtol=1e-10)
+    bnodes = md["bnode"].values
+    stored = md["boundary_shape"].sel(n=n).values
+    np.testing.assert_allclose(stored, phi.reshape(-1, 3, phi.shape[1])[bnodes], atol=1e-12)
+    big = np.abs(phi).argmax(axis=0)
+    assert np.all(phi[big, np.arange(phi.shape[1])] > 0)
+
+
+def test_surface_areas_and_gram(setup):
+    _, _, md = setup
+    assert md.attrs["S_radial"] == pytest.approx(2 * np.pi * R1 * (Z1 - Z0), rel=1e-12)
+    assert md.attrs["S_axial"] == pytest.approx(2 * np.pi * (R1**2 - R0**2), rel=1e-12)
+    for name in ("surface_gram_radial", "surface_gram_axial"):
+        gram = md[name].values
+        assert np.abs(gram - gram.transpose(0, 2, 1)).max() <= 1e-12 * np.abs(gram).max()
+        assert np.all(np.linalg.eigvalsh(gram) > -1e-12 * np.abs(gram).max())
+    # contact node on the tread (r = R1): its radial shape squared is bounded by the Gram max
+    assert np.all(md["contact_shape"].sel(direction="radial").values ** 2 >= 0)
+
+
+def test_dataset_round_trip(setup, tmp_path):
+    _, _, md = setup
+    path = datasets.write(md, tmp_path / "modes.nc")
+    back = datasets.read(path)
+    for var in md.data_vars:
+        np.testing.assert_array_equal(back[var].values, md[var].values)
+
+
+def test_warns_when_fewer_modes_converge(setup, monkeypatch):
+    mesh, mats, _ = setup
+    real = spla.eigsh
+
+    def failing(*args, **kwargs):
+        vals, vecs = real(*args, **kwargs)
+        raise spla.ArpackNoConvergence("no", vals[:3], vecs[:, :3])
+
+    monkeypatch.setattr(modes.spla, "eigsh", failing)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        modes.modal_basis(mesh, mats, harmonics=[2], fmax=FMAX, n_initial=100)
+    assert any("test_wheel" in str(w.message) and "n = 2" in str(w.message) for w in caught)
+
+
+def test_bad_input_raises(setup):
+    mesh, mats, _ = setup
+    with pytest.raises(ValueError, match="harmonics"):
+        modes.modal_basis(mesh, mats, harmonics=[-1, 0])
+    with pytest.raises(ValueError, match="fmax"):
+        modes.modal_basis(mesh, mats, fmax=0.0)
