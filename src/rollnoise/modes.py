@@ -262,3 +262,14 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                "shape_form": "tilde: u_theta stored divided by i"},
     )
     return ds
+
+
+def frequency_table(basis: xr.Dataset):
+    """Natural frequencies below fmax as a table: n, mode, f0_hz, label, nodal_circles."""
+    import pandas as pd
+
+    n, mode = np.meshgrid(basis["n"].values, basis["mode"].values, indexing="ij")
+    keep = basis["below_fmax"].values.astype(bool)
+    return pd.DataFrame({"n": n[keep], "mode": mode[keep], "f0_hz": basis["f0"].values[keep],
+                         "label": basis["label"].values[keep],
+                         "nodal_circles": basis["nodal_circles"].values[keep]})

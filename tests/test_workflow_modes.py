@@ -1,0 +1,34 @@
+"""Workflow: `snakemake -c2 --configfile config/config.yaml results/straight_web/modes.nc` from a
+clean clone succeeds, and rerunning it does nothing."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
+
+
+def _ready():
+    return (ROOT / "workflow" / "rules" / "mesh.smk").is_file() and \
+        (ROOT / "config" / "wheels" / "straight_web.yaml").is_file()
+
+
+@pytest.mark.skipif(not _ready(), reason="needs the mesh stage (rules/mesh.smk, wheel profiles)")
+def test_modes_rule_from_clean_clone(tmp_path):
+    clone = tmp_path / "repo"
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+    env = {**os.environ, "PYTHONPATH": str(clone / "src"), "MPLBACKEND": "Agg"}
+    cmd = [sys.executable, "-m", "snakemake", "-c2", "--configfile", "config/config.yaml",
+           "results/straight_web/modes.nc"]
+    first = subprocess.run(cmd, cwd=clone, env=env, capture_output=True, text=True)
+    assert first.returncode == 0, first.stderr[-4000:]
+    target = clone / "results" / "straight_web" / "modes.nc"
+    stamp = target.stat().st_mtime_ns
+    second = subprocess.run(cmd, cwd=clone, env=env, capture_output=True, text=True)
+    assert second.returncode == 0, second.stderr[-4000:]
+    assert "Nothing to be done" in second.stdout + second.stderr
+    assert target.stat().st_mtime_ns == stamp

@@ -1,0 +1,18 @@
+# Stage: FE matrices of the axisymmetric model (paper Appendix A) for each wheel.
+
+
+rule matrices:
+    input:
+        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        code=code("fe"),
+    output:
+        f"{RESULTS}/{{wheel}}/matrices.nc",
+    params:
+        slice=cfg("material"),
+    log:
+        "logs/matrices/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/matrices/{{wheel}}.tsv"
+    cache: True
+    script:
+        "../scripts/matrices.py"

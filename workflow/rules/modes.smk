@@ -1,0 +1,49 @@
+# Stage: non-rotating modal basis per harmonic n >= 0, its table and mode-shape figure.
+
+
+rule modes:
+    input:
+        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        matrices=f"{RESULTS}/{{wheel}}/matrices.nc",
+        code=code("fe", "modes"),
+    output:
+        f"{RESULTS}/{{wheel}}/modes.nc",
+    params:
+        slice=cfg("harmonics", "modes"),
+    log:
+        "logs/modes/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/modes/{{wheel}}.tsv"
+    cache: True
+    script:
+        "../scripts/modes.py"
+
+
+rule natural_frequency_table:
+    input:
+        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        code=code("fe", "modes"),
+    output:
+        f"{RESULTS}/tables/natural_frequencies_{{wheel}}.csv",
+    log:
+        "logs/natural_frequency_table/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/natural_frequency_table/{{wheel}}.tsv"
+    script:
+        "../scripts/natural_frequency_table.py"
+
+
+rule figure_mode_shapes:
+    input:
+        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        code=code("plots"),
+    output:
+        report(f"{RESULTS}/figures/mode_shapes_{{wheel}}.png",
+               caption="../report/mode_shapes.rst", category="Modes"),
+    log:
+        "logs/figure_mode_shapes/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_mode_shapes/{{wheel}}.tsv"
+    script:
+        "../scripts/figure_mode_shapes.py"
