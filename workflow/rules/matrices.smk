@@ -11,8 +11,7 @@ rule matrices:
         slice=cfg("material"),
     log:
         "logs/matrices/{wheel}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/matrices/{{wheel}}.tsv"
+    # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
     script:
         "../scripts/matrices.py"

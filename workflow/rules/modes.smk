@@ -12,8 +12,7 @@ rule modes:
         slice=cfg("harmonics", "modes"),
     log:
         "logs/modes/{wheel}.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/modes/{{wheel}}.tsv"
+    # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
     script:
         "../scripts/modes.py"
