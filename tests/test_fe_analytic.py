@@ -27,7 +27,9 @@ def polygon_mesh(r0, r1, z0, z1, size, clamped_inner=False, name="polygon"):
                               name=name)
     points = [(r0, z0), (r1, z0), (r1, z1), (r0, z1)]
     profile = Profile.from_polygon(points, clamped_edges=(3,) if clamped_inner else (),
-                                   contact_point=(r1, 0.5 * (z0 + z1)), name=name)
+                                   contact_point=(r1, 0.5 * (z0 + z1)), name=name,
+                                   edge_tags=("web_face", "tread", "web_face", "bore"),
+                                   web_centre_point=(0.5 * (r0 + r1), z1))
     return build_mesh(profile, max_size=size)
 
 
