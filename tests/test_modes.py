@@ -74,7 +74,7 @@ def test_mass_normalisation_and_sign(setup):
     mesh, mats, md = setup
     # the full shapes are not stored; recompute one harmonic and compare the boundary rows
     n = 2
-    f, vecs = modes._solve_harmonic(mats, n, md.sizes["mode"], FMAX, "t", grow=False)
+    f, vecs = modes.solve_harmonic(mats, n, md.sizes["mode"])
     phi = modes._mass_normalise(vecs[:, :md.sizes["mode"]], fe.mass(mats))
     np.testing.assert_allclose(np.einsum("ij,ij->j", phi, fe.mass(mats) @ phi), 1.0, rtol=1e-10)
     bnodes = md["bnode"].values
@@ -115,7 +115,7 @@ def test_warns_when_fewer_modes_converge(setup, monkeypatch):
     monkeypatch.setattr(modes.spla, "eigsh", failing)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        modes.modal_basis(mesh, mats, harmonics=[2], fmax=FMAX, n_initial=100)
+        modes.modal_basis(mesh, mats, harmonics=[2], fmax=FMAX)
     assert any("test_wheel" in str(w.message) and "n = 2" in str(w.message) for w in caught)
 
 

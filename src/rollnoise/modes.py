@@ -31,6 +31,30 @@ def frequencies_hz(eigenvalues: np.ndarray) -> np.ndarray:
     return np.sign(eigenvalues) * np.sqrt(np.abs(eigenvalues)) / (2 * np.pi)
 
 
+def _shift_invert(A):
+    """Sparse LU of a symmetric matrix with a symmetric fill-reducing ordering."""
+    return spla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                     options={"SymmetricMode": True})
+
+
+def reduced_system(mats, n: int):
+    """Constrained real tilde stiffness and mass of harmonic n, and the basis T (u = T q)."""
+    T = fe.constraint_basis(mats, n, "tilde")
+    K = (T.T @ fe.stiffness(mats, n, form="tilde", constrained=False) @ T).tocsc()
+    M = (T.T @ fe.matrix(mats, "M") @ T).tocsc()
+    return K, M, T
+
+
+def count_below(K, M, fmax: float) -> int:
+    """Number of eigenvalues below (2π fmax)² by Sylvester's inertia of K − (2π fmax)² M.
+
+    The symmetric-mode LU (diagonal pivots) of the symmetric matrix is LDLᵀ up to scaling, so
+    the count of negative pivots (diagonal of U) is the number of eigenvalues below the shift.
+    """
+    lu = _shift_invert(K - (2 * np.pi * fmax) ** 2 * M)
+    return int(np.count_nonzero(lu.U.diagonal() < 0))
+
+
 def _eigen(K, M, k: int, wheel: str, n: int):
     """k lowest eigenpairs of K φ = λ M φ (sparse shift-invert, dense for tiny systems)."""
     size = K.shape[0]
@@ -38,9 +62,11 @@ def _eigen(K, M, k: int, wheel: str, n: int):
         vals, vecs = sla.eigh(K.toarray(), M.toarray())
         return vals[:k], vecs[:, :k]
     sigma = -(2 * np.pi * SHIFT_HZ) ** 2
+    lu = _shift_invert(K - sigma * M)
+    opinv = spla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
     v0 = np.random.default_rng(12345).standard_normal(size)
     try:
-        vals, vecs = spla.eigsh(K.tocsc(), k=k, M=M.tocsc(), sigma=sigma, which="LM", v0=v0,
+        vals, vecs = spla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0, OPinv=opinv,
                                 ncv=min(size, max(2 * k + 1, k + 32)))
     except spla.ArpackNoConvergence as exc:
         vals, vecs = exc.eigenvalues, exc.eigenvectors
@@ -56,20 +82,11 @@ def _mass_normalise(vecs: np.ndarray, M) -> np.ndarray:
     return vecs * np.sign(vecs[big, np.arange(vecs.shape[1])])
 
 
-def _solve_harmonic(mats, n: int, k: int, fmax: float, wheel: str, grow: bool):
-    """Modes of harmonic n: at least every mode below fmax (when grow) and at least k modes."""
-    T = fe.constraint_basis(mats, n, "tilde")
-    K = (T.T @ fe.stiffness(mats, n, form="tilde", constrained=False) @ T).tocsr()
-    M = (T.T @ fe.matrix(mats, "M") @ T).tocsr()
-    k = min(k, K.shape[0] - 2)
-    while True:
-        vals, vecs = _eigen(K, M, k, wheel, n)
-        f = frequencies_hz(vals)
-        if not grow or f.size < k or f[-1] >= fmax or k >= K.shape[0] - 2:
-            break
-        estimate = int(np.ceil(1.2 * k * (fmax / max(f[-1], 1.0)) ** 2)) + 4
-        k = min(max(estimate, k + 8), K.shape[0] - 2)
-    return f, T @ vecs
+def solve_harmonic(mats, n: int, k: int, wheel: str = "?"):
+    """The k lowest modes of harmonic n: frequencies (Hz) and full tilde shapes (dof, k)."""
+    K, M, T = reduced_system(mats, n)
+    vals, vecs = _eigen(K, M, min(k, K.shape[0]), wheel, n)
+    return frequencies_hz(vals), T @ vecs
 
 
 def surface_operator(mesh: xr.Dataset, tags, n_dof: int, order: int = 4):
@@ -135,11 +152,12 @@ def nodal_circles(uz_path: np.ndarray, threshold: float = 0.1) -> np.ndarray:
 
 
 def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
-                fmax: float = 15000.0, n_initial: int = 24) -> xr.Dataset:
+                fmax: float = 15000.0) -> xr.Dataset:
     """Non-rotating modes for each n ≥ 0 with their modal projections (modes contract).
 
-    Every mode below ``fmax`` (Hz) of every n is found; every n holds the same number of modes
-    (the largest count), the extras above fmax flagged by ``below_fmax``. Warns (naming wheel
+    Every mode below ``fmax`` (Hz) of every n is found (counted exactly by Sylvester's inertia,
+    :func:`count_below`); every n holds the same number of modes (the largest count), the
+    extras above fmax flagged by ``below_fmax``. Warns (naming wheel
     and n) when fewer modes converge than asked.
     """
     harmonics = [int(n) for n in harmonics]
@@ -151,12 +169,16 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                          f"got {fmax}")
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
-    solved = {n: _solve_harmonic(mats, n, n_initial, fmax, wheel, grow=True) for n in harmonics}
-    count = max(int(np.count_nonzero(f < fmax)) for f, _ in solved.values())
-    count = max(count, 1)
+    counts = {}
+    for n in harmonics:
+        K, M, _ = reduced_system(mats, n)
+        counts[n] = count_below(K, M, fmax)
+    count = max(1, *counts.values())
+    solved = {n: solve_harmonic(mats, n, count, wheel) for n in harmonics}
     for n, (f, _) in solved.items():
-        if f.size < count:
-            solved[n] = _solve_harmonic(mats, n, count, fmax, wheel, grow=False)
+        if np.count_nonzero(f < fmax) < counts[n]:
+            warnings.warn(f"{wheel}, n = {n}: {np.count_nonzero(f < fmax)} modes below fmax "
+                          f"converged, {counts[n]} expected", stacklevel=2)
     available = min(f.size for f, _ in solved.values())
     if available < count:
         warnings.warn(f"{wheel}: only {available} modes for some n, fewer than the {count} "
