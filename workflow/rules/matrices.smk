@@ -8,7 +8,7 @@ rule matrices:
     output:
         f"{RESULTS}/{{wheel}}/matrices.nc",
     params:
-        slice=cfg("material"),
+        config_slice=cfg("material"),
     log:
         "logs/matrices/{wheel}.log",
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time

@@ -9,7 +9,7 @@ rule modes:
     output:
         f"{RESULTS}/{{wheel}}/modes.nc",
     params:
-        slice=cfg("harmonics", "modes"),
+        config_slice=cfg("harmonics", "modes"),
     log:
         "logs/modes/{wheel}.log",
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time

@@ -10,7 +10,7 @@ logging.captureWarnings(True)
 start = time.perf_counter()
 mesh = datasets.read(snakemake.input.mesh)
 mats = datasets.read(snakemake.input.matrices)
-params = snakemake.params.slice
+params = snakemake.params.config_slice
 basis = modes.modal_basis(mesh, mats, harmonics=range(params["harmonics"]["max"] + 1),
                           fmax=params["modes"]["fmax_hz"])
 datasets.write(basis, snakemake.output[0], params,
