@@ -1,4 +1,4 @@
-"""Workflow: `snakemake -c2 --configfile config/config.yaml results/straight_web/modes.nc` from a
+"""Workflow: `snakemake -c2 results/straight_web/modes.nc --configfile config/config.yaml` from a
 clean clone succeeds, and rerunning it does nothing."""
 
 import os
@@ -22,8 +22,10 @@ def test_modes_rule_from_clean_clone(tmp_path):
     clone = tmp_path / "repo"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
     env = {**os.environ, "PYTHONPATH": str(clone / "src"), "MPLBACKEND": "Agg"}
-    cmd = [sys.executable, "-m", "snakemake", "-c2", "--configfile", "config/config.yaml",
-           "results/straight_web/modes.nc"]
+    # target before --configfile: Snakemake's --configfile takes several values and would
+    # swallow a target written after it
+    cmd = [sys.executable, "-m", "snakemake", "-c2", "results/straight_web/modes.nc",
+           "--configfile", "config/config.yaml"]
     first = subprocess.run(cmd, cwd=clone, env=env, capture_output=True, text=True)
     assert first.returncode == 0, first.stderr[-4000:]
     target = clone / "results" / "straight_web" / "modes.nc"
