@@ -1,0 +1,472 @@
+"""Rotating wheel in modal coordinates: Lagrangian and Eulerian equations of motion (paper §2).
+
+For a signed harmonic n (u ∝ e^{inθ}; n > 0 backward, n < 0 forward wave) the modal equation of
+motion of paper eq. (24) is
+
+    (−ω² M̃ + iω (C̃_n + 2Ω G̃_n) + K̃_n + Ω² K̃_g − Ω² B̃_n) q = φ_n^H f,
+
+with the non-rotating, mass-normalised modes φ_n of ``modes.nc`` as the basis. In the
+``lagrangian`` (rotating) frame G̃_n = G̃ and B̃_n = B̃ (eq. 14); in the ``eulerian`` (inertial)
+frame the frame terms of eq. (21) are added: G̃_n = G̃ + in M̃ and B̃_n = B̃ − 2in G̃ − (in)² M̃.
+Each rotation effect is switchable: ``gyroscopic`` (G), ``centrifugal`` (B, spin softening),
+``stress_stiffening`` (K_Ω = Ω² K_g); the frame terms are kinematics and always present.
+
+Modal matrices of ``modes.nc`` are stored for n ≥ 0; the −n basis is the complex conjugate of
+the +n basis (docs/architecture.md), so X̃_{−n} = conj(X̃_n).
+
+Free response (eq. 26): with λ = iω and the scaled state x = (S q, ω q), S = diag(max(ω0, ω_s)),
+the undamped problem is the ordinary eigenproblem ω x = A x with
+
+    A = [[0, S], [K_d S⁻¹, i C_d]],   K_d = K̃_n + Ω² K̃_g − Ω² B̃_n,   C_d = C̃_n + 2Ω G̃_n,
+
+which is eq. (26) multiplied by the inverse of its (non-singular) leading matrix. The scaling
+keeps every entry of order ω, so frequencies are accurate to machine precision relative to the
+largest one. All speeds of one harmonic are solved in one stacked ``numpy.linalg.eig`` call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq, linear_sum_assignment
+
+EFFECTS = ("gyroscopic", "centrifugal", "stress_stiffening")
+FRAMES = ("lagrangian", "eulerian")
+
+#: Effect combinations of the paper's §4 (Figs 2–4) and of the rolling-noise models.
+CASES: dict[str, tuple[str, ...]] = {
+    "none": (),
+    "gyroscopic": ("gyroscopic",),
+    "centrifugal": ("centrifugal",),
+    "gyroscopic_centrifugal": ("gyroscopic", "centrifugal"),
+    "centrifugal_stress_stiffening": ("centrifugal", "stress_stiffening"),
+    "all": ("gyroscopic", "centrifugal", "stress_stiffening"),
+}
+
+#: Reference angular velocity (rad/s) below which a mode counts as rigid-body (f0 ≈ 0).
+RIGID_OMEGA = 2 * np.pi * 1.0
+
+
+# --------------------------------------------------------------------------------------------
+# Speeds, effects, damping
+# --------------------------------------------------------------------------------------------
+def angular_speed(speed_kmh, r0: float):
+    """Wheel angular velocity Ω = V / r0 (rad/s) for train speed V given in km/h (DESIGN.md)."""
+    return np.asarray(speed_kmh, dtype=float) / 3.6 / float(r0)
+
+
+def train_speed_kmh(omega, r0: float):
+    """Train speed (km/h) at which a wheel of rolling radius r0 turns at Ω (rad/s)."""
+    return np.asarray(omega, dtype=float) * float(r0) * 3.6
+
+
+def check_effects(effects: Iterable[str]) -> frozenset[str]:
+    """The set of rotation effects, with a ValueError naming any unknown one."""
+    effects = frozenset(effects)
+    unknown = sorted(effects - set(EFFECTS))
+    if unknown:
+        raise ValueError(f"rotation effects: unknown {unknown}; allowed: {', '.join(EFFECTS)}")
+    return effects
+
+
+def check_frame(frame: str) -> str:
+    if frame not in FRAMES:
+        raise ValueError(f"frame: unknown '{frame}'; allowed: {', '.join(FRAMES)}")
+    return frame
+
+
+def damping_ratio(n: int, damping: Mapping[str, float]) -> float:
+    """Modal damping ratio ξ_n per |n| (paper §3.1; config keys n0, n1, n_ge2)."""
+    try:
+        return float({0: damping["n0"], 1: damping["n1"]}.get(abs(int(n)), damping["n_ge2"]))
+    except KeyError as exc:
+        raise ValueError(f"damping: missing key {exc}; give n0, n1 and n_ge2") from None
+
+
+# --------------------------------------------------------------------------------------------
+# Modal matrices for a signed harmonic (paper eqs. 24, 25)
+# --------------------------------------------------------------------------------------------
+def _harmonic(modes: xr.Dataset, n: int) -> xr.Dataset:
+    stored = modes["n"].values
+    if abs(int(n)) not in stored:
+        raise ValueError(f"modes: harmonic |n| = {abs(int(n))} not stored (have n = "
+                         f"{stored.min()}..{stored.max()}); recompute modes with harmonics.max "
+                         f"≥ {abs(int(n))}")
+    return modes.sel(n=abs(int(n)))
+
+
+def _signed(matrix: np.ndarray, n: int) -> np.ndarray:
+    """X̃_{−n} = conj(X̃_n): the −n basis is the complex conjugate of the +n basis."""
+    matrix = np.asarray(matrix)
+    return np.conj(matrix) if n < 0 else matrix
+
+
+def modal_mass(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Modal mass M̃ = φ_n^H M φ_n = I (modes are mass-normalised, docs/architecture.md)."""
+    return np.eye(modes.sizes["mode"])
+
+
+def natural_angular_frequencies(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Non-rotating natural angular frequencies ω0 = 2π f0 (rad/s) of harmonic n."""
+    return 2 * np.pi * _harmonic(modes, n)["f0"].values.astype(float)
+
+
+def modal_stiffness(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Modal stiffness K̃_n = diag(ω0²) of the mass-normalised non-rotating modes."""
+    return np.diag(natural_angular_frequencies(modes, n) ** 2)
+
+
+def modal_damping(modes: xr.Dataset, n: int, damping: Mapping[str, float] | None) -> np.ndarray:
+    """Modal damping C̃_n, paper eq. (25): c_ij = 2 ξ_n √(m_ij k_ij) (zero if damping is None)."""
+    size = modes.sizes["mode"]
+    if damping is None:
+        return np.zeros((size, size))
+    product = modal_mass(modes, n) * modal_stiffness(modes, n)
+    return 2 * damping_ratio(n, damping) * np.sqrt(np.clip(product, 0, None))
+
+
+def modal_gyroscopic(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Modal gyroscopic matrix G̃ = φ_n^H G φ_n of signed harmonic n (Lagrangian, eq. 14)."""
+    return _signed(_harmonic(modes, n)["gyroscopic"].values, n)
+
+
+def modal_centrifugal(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Modal centrifugal (spin-softening) matrix B̃ = φ_n^H B φ_n (Lagrangian, eq. 14)."""
+    return _signed(_harmonic(modes, n)["centrifugal"].values, n)
+
+
+def modal_geometric_stiffness(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Modal geometric stiffness K̃_g = φ_n^H K_g(n) φ_n for Ω = 1 rad/s (eq. 11)."""
+    return _signed(_harmonic(modes, n)["geometric_stiffness"].values, n)
+
+
+def frame_gyroscopic(gyroscopic: np.ndarray, mass: np.ndarray, n: int, frame: str,
+                     effects: frozenset[str]) -> np.ndarray:
+    """G̃_n of eq. (23): [G on]·G̃ (Lagrangian, eq. 14) plus in M̃ in the Eulerian frame (eq. 21)."""
+    out = gyroscopic if "gyroscopic" in effects else np.zeros_like(gyroscopic)
+    if check_frame(frame) == "eulerian":
+        out = out + 1j * n * mass
+    return out
+
+
+def frame_centrifugal(centrifugal: np.ndarray, gyroscopic: np.ndarray, mass: np.ndarray, n: int,
+                      frame: str, effects: frozenset[str]) -> np.ndarray:
+    """B̃_n of eq. (23): [B on]·B̃, minus 2in[G on]·G̃ − (in)² M̃ in the Eulerian frame (eq. 21)."""
+    out = centrifugal if "centrifugal" in effects else np.zeros_like(centrifugal)
+    out = out.astype(complex)
+    if check_frame(frame) == "eulerian":
+        if "gyroscopic" in effects:
+            out = out - 2j * n * gyroscopic
+        out = out - (1j * n) ** 2 * mass
+    return out
+
+
+def stress_stiffness(geometric_stiffness: np.ndarray, omega) -> np.ndarray:
+    """Stress-stiffening matrix K̃_Ω = Ω² K̃_g (paper §2.1, after eq. 11), stacked over Ω."""
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    return omega[:, None, None] ** 2 * geometric_stiffness[None]
+
+
+@dataclass(frozen=True)
+class ModalSystem:
+    """Modal matrices of eq. (24) for one signed harmonic n, one frame and a set of effects.
+
+    ``gyroscopic`` and ``centrifugal`` are G̃_n and B̃_n of eq. (23) (frame terms included, the
+    factors 2Ω and Ω² not); ``geometric_stiffness`` is K̃_g (zero if stress stiffening is off).
+    """
+
+    n: int
+    frame: str
+    effects: frozenset[str]
+    omega0: np.ndarray
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    gyroscopic: np.ndarray
+    centrifugal: np.ndarray
+    geometric_stiffness: np.ndarray
+
+    def velocity_matrix(self, omega) -> np.ndarray:
+        """C_d = C̃_n + 2Ω G̃_n, stacked over Ω: (speed, mode, mode2)."""
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        return self.damping[None] + 2 * omega[:, None, None] * self.gyroscopic[None]
+
+    def stiffness_matrix(self, omega) -> np.ndarray:
+        """K_d = K̃_n + Ω² K̃_g − Ω² B̃_n, stacked over Ω: (speed, mode, mode2)."""
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        return (self.stiffness[None] + stress_stiffness(self.geometric_stiffness, omega)
+                - omega[:, None, None] ** 2 * self.centrifugal[None])
+
+    def dynamic_stiffness(self, omega: float, frequency) -> np.ndarray:
+        """Modal dynamic stiffness of eq. (24) at one Ω and angular frequencies ω: (freq, m, m)."""
+        w = np.atleast_1d(np.asarray(frequency, dtype=float))[:, None, None]
+        return (-w ** 2 * self.mass[None] + 1j * w * self.velocity_matrix(omega)
+                + self.stiffness_matrix(omega))
+
+
+def modal_system(modes: xr.Dataset, n: int, frame: str = "lagrangian",
+                 effects: Iterable[str] = ("gyroscopic", "centrifugal"),
+                 damping: Mapping[str, float] | None = None) -> ModalSystem:
+    """The modal matrices of eq. (24) for signed harmonic n in ``frame`` with ``effects``."""
+    effects = check_effects(effects)
+    n = int(n)
+    mass = modal_mass(modes, n)
+    gyro = modal_gyroscopic(modes, n)
+    zeros = np.zeros_like(mass)
+    return ModalSystem(
+        n=n, frame=check_frame(frame), effects=effects,
+        omega0=natural_angular_frequencies(modes, n),
+        mass=mass,
+        damping=modal_damping(modes, n, damping),
+        stiffness=modal_stiffness(modes, n),
+        gyroscopic=frame_gyroscopic(gyro, mass, n, frame, effects),
+        centrifugal=frame_centrifugal(modal_centrifugal(modes, n), gyro, mass, n, frame, effects),
+        geometric_stiffness=(modal_geometric_stiffness(modes, n)
+                             if "stress_stiffening" in effects else zeros),
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# State-space eigenproblem (eq. 26)
+# --------------------------------------------------------------------------------------------
+def state_scale(omega0: np.ndarray) -> np.ndarray:
+    """Scaling S = diag(max(ω0, 2π·1 Hz)) of the state (S q, ω q); rigid modes get 2π·1 Hz."""
+    return np.maximum(np.abs(omega0), RIGID_OMEGA)
+
+
+def state_matrix(system: ModalSystem, omega) -> np.ndarray:
+    """First-order matrix A of eq. (26) with λ = iω, scaled: ω x = A x, x = (S q, ω q).
+
+    Requires mass-normalised modes (M̃ = I). Returned stacked over Ω: (speed, 2m, 2m); real
+    when the modal matrices are real in the tilde form (G̃ imaginary, K̃, B̃, K̃_g real).
+    """
+    if not np.allclose(system.mass, np.eye(len(system.mass))):
+        raise ValueError("modes: modal mass is not the identity; the modes must be "
+                         "mass-normalised (docs/architecture.md)")
+    scale = state_scale(system.omega0)
+    k_d = system.stiffness_matrix(omega)
+    c_d = system.velocity_matrix(omega)
+    size = len(scale)
+    a = np.zeros((k_d.shape[0], 2 * size, 2 * size), dtype=complex)
+    a[:, :size, size:] = np.diag(scale)
+    a[:, size:, :size] = k_d / scale[None, None, :]
+    a[:, size:, size:] = 1j * c_d
+    imag = np.abs(a.imag).max(initial=0.0)
+    if imag <= 1e-13 * np.abs(a).max(initial=1.0):
+        return a.real
+    return a
+
+
+def state_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.ndarray]:
+    """Complex angular frequencies ω_k (speed, 2m) and unit state eigenvectors (speed, 2m, 2m).
+
+    Eigenvalues of eq. (26) are λ_k = i ω_k; real ω_k for an undamped, stable system.
+    """
+    values, vectors = np.linalg.eig(state_matrix(system, omega))
+    return values.astype(complex), vectors.astype(complex)
+
+
+def reference_states(omega0: np.ndarray) -> np.ndarray:
+    """Scaled states of the non-rotating modes, columns: m forward-time (+ω0) then m (−ω0).
+
+    Column k is (S e_k, ω0_k e_k)/norm (the branch continuing +ω0_k of harmonic n); column m + k
+    is (S e_k, −ω0_k e_k)/norm, whose negative frequency is the −n wave of the same mode.
+    """
+    size = len(omega0)
+    scale = state_scale(omega0)
+    eye = np.eye(size)
+    w = np.where(np.abs(omega0) >= RIGID_OMEGA, omega0, RIGID_OMEGA)
+    plus = np.vstack([eye * scale, eye * w])
+    minus = np.vstack([eye * scale, -eye * w])
+    ref = np.hstack([plus, minus]).astype(complex)
+    return ref / np.linalg.norm(ref, axis=0)
+
+
+def modal_assurance(reference: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """MAC_jk = |r_j^H v_k|² / (|r_j|² |v_k|²) between columns of two vector sets."""
+    num = np.abs(reference.conj().T @ vectors) ** 2
+    den = (np.linalg.norm(reference, axis=0)[:, None] ** 2
+           * np.linalg.norm(vectors, axis=0)[None, :] ** 2)
+    return num / den
+
+
+def track_branches(vectors: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """Order of eigenpairs continuing each reference vector along the stacked speeds.
+
+    At every speed the eigenvectors are matched to those of the previous speed (the first to
+    ``reference``) by the assignment maximising the total modal assurance criterion, so branches
+    follow eigenvector continuity, not sort order. Returns indices (speed, branch).
+    """
+    order = np.empty(vectors.shape[:2], dtype=int)
+    previous = reference
+    for s, v in enumerate(vectors):
+        _, cols = linear_sum_assignment(-modal_assurance(previous, v))
+        order[s] = cols
+        previous = v[:, cols]
+    return order
+
+
+def _tracking_grid(omega: np.ndarray, max_step: float) -> tuple[np.ndarray, np.ndarray]:
+    """Increasing grid from 0 through every requested Ω with steps ≤ max_step; indices of Ω."""
+    targets = np.unique(np.concatenate([[0.0], np.abs(omega)]))
+    pieces = [np.zeros(1)]
+    for lo, hi in zip(targets[:-1], targets[1:], strict=True):
+        count = max(int(np.ceil((hi - lo) / max_step)), 1)
+        pieces.append(np.linspace(lo, hi, count + 1)[1:])
+    grid = np.concatenate(pieces)
+    return grid, np.searchsorted(grid, np.abs(omega))
+
+
+def harmonic_branches(modes: xr.Dataset, n_abs: int, omega, frame: str, effects,
+                      max_step: float) -> dict[int, dict[str, np.ndarray]]:
+    """Tracked free-response branches of harmonics +|n| and −|n| from one stacked eig.
+
+    The +|n| problem yields 2m eigenvalues; the m continuing +ω0 are the +|n| waves, the m
+    continuing −ω0 are the complex conjugates of the −|n| waves (matrices of −n are conj of +n),
+    so f_{−|n|} = −ω/2π of those. Returns {n: {omega (mode, speed), mac (mode, speed)}}.
+    """
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    if np.any(omega < 0):
+        raise ValueError("omega: angular velocities must be ≥ 0 (the sign is in the harmonic n)")
+    system = modal_system(modes, n_abs, frame, effects)
+    grid, index = _tracking_grid(omega, max_step)
+    values, vectors = state_eigen(system, grid)
+    reference = reference_states(system.omega0)
+    order = track_branches(vectors, reference)[index]
+    picked = np.take_along_axis(values[index], order, axis=1)                   # (speed, 2m)
+    vecs = np.take_along_axis(vectors[index], order[:, None, :], axis=2)         # (s, 2m, 2m)
+    size = len(system.omega0)
+    q = vecs[:, :size, :] / state_scale(system.omega0)[None, :, None]
+    mac = np.abs(q) ** 2 / np.sum(np.abs(q) ** 2, axis=1, keepdims=True)
+    diag = np.concatenate([mac[:, np.arange(size), np.arange(size)],
+                           mac[:, np.arange(size), size + np.arange(size)]], axis=1)
+    out = {n_abs: {"omega": picked[:, :size].T, "mac": diag[:, :size].T}}
+    if n_abs != 0:
+        out[-n_abs] = {"omega": -np.conj(picked[:, size:].T), "mac": diag[:, size:].T}
+    return out
+
+
+def natural_frequencies(modes: xr.Dataset, speeds_kmh: Sequence[float] | None = None,
+                        omega: Sequence[float] | None = None, frame: str = "lagrangian",
+                        effects: Iterable[str] = ("gyroscopic", "centrifugal"),
+                        harmonics: Sequence[int] | None = None,
+                        max_step: float = 2 * np.pi) -> xr.Dataset:
+    """Natural frequencies of the rotating wheel versus speed (paper eq. 26, §4).
+
+    Parameters: ``speeds_kmh`` (train speeds; Ω = V/r0 with r0 = ``modes.attrs['r0']``) or
+    ``omega`` (rad/s); ``frame`` 'lagrangian' (rotating) or 'eulerian' (inertial); ``effects``
+    any subset of ``EFFECTS``; ``harmonics`` signed n (default all ±n stored); ``max_step`` the
+    largest Ω step (rad/s) of the internal grid along which branches are tracked.
+
+    Returns a Dataset with ``f`` (n, mode, speed_kmh) in Hz: each frequency continues the
+    non-rotating mode ``mode`` of harmonic n (tracked by eigenvector correlation from Ω = 0), so
+    f may pass through zero and become negative above a critical speed in the inertial frame.
+    """
+    effects = check_effects(effects)
+    check_frame(frame)
+    if (speeds_kmh is None) == (omega is None):
+        raise ValueError("natural_frequencies: give exactly one of speeds_kmh and omega")
+    r0 = float(modes.attrs["r0"])
+    omega = (angular_speed(speeds_kmh, r0) if omega is None
+             else np.atleast_1d(np.asarray(omega, dtype=float)))
+    stored = [int(v) for v in modes["n"].values]
+    if harmonics is None:
+        harmonics = sorted({s * v for v in stored for s in (1, -1)})
+    harmonics = [int(v) for v in harmonics]
+    branches: dict[int, dict[str, np.ndarray]] = {}
+    for n_abs in sorted({abs(v) for v in harmonics}):
+        branches.update(harmonic_branches(modes, n_abs, omega, frame, effects, max_step))
+    w = np.stack([branches[n]["omega"] for n in harmonics])
+    mac = np.stack([branches[n]["mac"] for n in harmonics])
+    coords = {"n": harmonics, "mode": modes["mode"].values,
+              "speed_kmh": train_speed_kmh(omega, r0)}
+    ds = xr.Dataset(coords=coords)
+    ds["omega"] = ("speed_kmh", omega, {"units": "rad s-1",
+                                        "long_name": "wheel angular velocity Omega = V/r0"})
+    ds["f"] = (("n", "mode", "speed_kmh"), w.real / (2 * np.pi),
+               {"units": "Hz", "long_name": f"natural frequency ({frame} frame)"})
+    ds["growth_rate"] = (("n", "mode", "speed_kmh"), -w.imag,
+                         {"units": "s-1", "long_name": "modal growth rate Re(lambda) "
+                          "(0 for a stable undamped system)"})
+    ds["mac_to_nonrotating"] = (("n", "mode", "speed_kmh"), mac,
+                                {"units": "1", "long_name": "modal assurance criterion of the "
+                                 "modal amplitudes with the non-rotating mode"})
+    absn = np.abs(np.asarray(harmonics))
+    ds["f0"] = (("n", "mode"), modes["f0"].sel(n=xr.DataArray(absn, dims="n")).values,
+                {"units": "Hz", "long_name": "non-rotating natural frequency"})
+    for name in ("label", "nodal_circles", "below_fmax"):
+        if name in modes:
+            values = modes[name].sel(n=xr.DataArray(absn, dims="n")).values
+            ds[name] = (("n", "mode"), values,
+                        {"units": "1", "long_name": modes[name].attrs.get("long_name", name)})
+    ds.attrs.update(frame=frame, effects=",".join(sorted(effects)), r0=r0)
+    return ds
+
+
+# --------------------------------------------------------------------------------------------
+# Critical speed
+# --------------------------------------------------------------------------------------------
+def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "centrifugal"),
+                    harmonics: Sequence[int] | None = None, max_speed_kmh: float = 4000.0,
+                    step_kmh: float = 10.0, rigid_below_hz: float = 1.0) -> xr.Dataset:
+    """Train speeds at which backward waves (n > 0) reach zero frequency in the inertial frame.
+
+    For each n > 0 and elastic mode (f0 ≥ ``rigid_below_hz``) the Eulerian branch continuing the
+    mode (eq. 21, tracked by eigenvector correlation on a grid of ``step_kmh``) is bracketed at
+    its first sign change and the root refined with Brent's method on the eigenproblem, the
+    branch at each trial Ω chosen by correlation with the bracketing eigenvector. Above the
+    critical speed the wave runs forward in the inertial frame (paper §4.1.3). NaN where no
+    crossing occurs below ``max_speed_kmh``.
+    """
+    effects = check_effects(effects)
+    r0 = float(modes.attrs["r0"])
+    stored = [int(v) for v in modes["n"].values if v > 0]
+    harmonics = [int(v) for v in (harmonics or stored)]
+    if any(v <= 0 for v in harmonics):
+        raise ValueError("critical_speeds: harmonics must be > 0 (backward waves)")
+    grid = angular_speed(np.arange(0.0, max_speed_kmh + step_kmh / 2, step_kmh), r0)
+    result = np.full((len(harmonics), modes.sizes["mode"]), np.nan)
+    for i, n in enumerate(harmonics):
+        system = modal_system(modes, n, "eulerian", effects)
+        size = len(system.omega0)
+        values, vectors = state_eigen(system, grid)
+        order = track_branches(vectors, reference_states(system.omega0))[:, :size]
+        freq = np.take_along_axis(values, order, axis=1).real                 # (grid, mode)
+        for k in range(size):
+            if system.omega0[k] < 2 * np.pi * rigid_below_hz:
+                continue
+            below = np.flatnonzero(freq[:, k] <= 0)
+            if below.size == 0:
+                continue
+            j = below[0]
+            left = vectors[j - 1][:, order[j - 1, k]]
+
+            def branch(om, left=left, system=system):
+                vals, vecs = state_eigen(system, om)
+                pick = np.argmax(modal_assurance(left[:, None], vecs[0])[0])
+                return vals[0, pick].real
+
+            root = brentq(branch, grid[j - 1], grid[j], xtol=1e-10 * grid[j], rtol=1e-12)
+            result[i, k] = train_speed_kmh(root, r0)
+    ds = xr.Dataset(coords={"n": harmonics, "mode": modes["mode"].values})
+    ds["critical_speed_kmh"] = (("n", "mode"), result, {
+        "units": "km h-1", "long_name": "train speed at which the backward wave's inertial-frame "
+        "frequency reaches zero"})
+    ds["f0"] = (("n", "mode"), modes["f0"].sel(n=harmonics).values,
+                {"units": "Hz", "long_name": "non-rotating natural frequency"})
+    ds.attrs.update(effects=",".join(sorted(effects)), max_speed_kmh=max_speed_kmh,
+                    step_kmh=step_kmh)
+    return ds
+
+
+def lowest_critical_speed(critical: xr.Dataset) -> dict:
+    """The lowest critical speed of a ``critical_speeds`` result, with its n, mode and f0."""
+    values = critical["critical_speed_kmh"].values
+    if np.all(np.isnan(values)):
+        return {"critical_speed_kmh": np.nan, "n": -1, "mode": -1, "f0_hz": np.nan}
+    i, k = np.unravel_index(np.nanargmin(values), values.shape)
+    return {"critical_speed_kmh": float(values[i, k]), "n": int(critical["n"][i]),
+            "mode": int(critical["mode"][k]), "f0_hz": float(critical["f0"].values[i, k])}
