@@ -36,6 +36,10 @@ harmonics:
 modes:
   fmax_hz: 15000.0   # keep every non-rotating mode below this (1.5 x the analysis maximum)
 
+campbell:            # critical speed search (rotation stage)
+  critical_max_speed_kmh: 4000.0
+  critical_step_kmh: 10.0
+
 damping:             # modal damping ratios, paper eq. (25)
   n0: 1.0e-3
   n1: 1.0e-2

@@ -462,11 +462,63 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
     return ds
 
 
-def lowest_critical_speed(critical: xr.Dataset) -> dict:
-    """The lowest critical speed of a ``critical_speeds`` result, with its n, mode and f0."""
-    values = critical["critical_speed_kmh"].values
-    if np.all(np.isnan(values)):
-        return {"critical_speed_kmh": np.nan, "n": -1, "mode": -1, "f0_hz": np.nan}
-    i, k = np.unravel_index(np.nanargmin(values), values.shape)
-    return {"critical_speed_kmh": float(values[i, k]), "n": int(critical["n"][i]),
-            "mode": int(critical["mode"][k]), "f0_hz": float(critical["f0"].values[i, k])}
+
+
+# --------------------------------------------------------------------------------------------
+# Campbell stage
+# --------------------------------------------------------------------------------------------
+def campbell(modes: xr.Dataset, speeds_kmh: Sequence[float],
+             cases: Mapping[str, Sequence[str]] | None = None,
+             frames: Sequence[str] = FRAMES,
+             critical_case: str = "gyroscopic_centrifugal",
+             critical_max_speed_kmh: float = 4000.0,
+             critical_step_kmh: float = 10.0) -> xr.Dataset:
+    """Natural frequencies (case, frame, n, mode, speed_kmh) for effect ``cases`` (default
+    ``CASES``: those of the paper's Figs 2–4) and the critical speeds of ``critical_case``."""
+    cases = dict(CASES if cases is None else cases)
+    if critical_case not in cases:
+        raise ValueError(f"campbell: critical_case '{critical_case}' is not one of the cases "
+                         f"{', '.join(cases)}")
+    parts = [[natural_frequencies(modes, speeds_kmh=speeds_kmh, frame=frame, effects=effects)
+              for frame in frames] for effects in cases.values()]
+    first = parts[0][0]
+    ds = xr.Dataset(coords={"case": list(cases), "frame": list(frames), "n": first["n"].values,
+                            "mode": first["mode"].values,
+                            "speed_kmh": first["speed_kmh"].values})
+    dims = ("case", "frame", "n", "mode", "speed_kmh")
+    for name in ("f", "growth_rate", "mac_to_nonrotating"):
+        attrs = dict(first[name].attrs)
+        if name == "f":
+            attrs["long_name"] = "natural frequency in the given frame"
+        ds[name] = (dims, np.array([[p[name].values for p in row] for row in parts]), attrs)
+    ds["omega"] = first["omega"]
+    for name in ("f0", "label", "nodal_circles", "below_fmax"):
+        if name in first:
+            ds[name] = first[name]
+    ds["case_effects"] = ("case", [",".join(cases[c]) or "none" for c in cases],
+                          {"units": "1", "long_name": "rotation effects of the case"})
+    crit = critical_speeds(modes, effects=cases[critical_case],
+                           max_speed_kmh=critical_max_speed_kmh, step_kmh=critical_step_kmh)
+    ds = ds.assign_coords(n_backward=crit["n"].values)
+    ds["critical_speed_kmh"] = (("n_backward", "mode"), crit["critical_speed_kmh"].values,
+                                crit["critical_speed_kmh"].attrs)
+    ds.attrs.update(r0=float(modes.attrs["r0"]), critical_case=critical_case,
+                    critical_max_speed_kmh=critical_max_speed_kmh,
+                    critical_step_kmh=critical_step_kmh)
+    return ds
+
+
+def critical_speed_summary(campbell_ds: xr.Dataset) -> dict:
+    """Lowest critical speed of a campbell Dataset with its n, mode, f0 and label."""
+    crit = campbell_ds["critical_speed_kmh"].values
+    row = {"case": campbell_ds.attrs.get("critical_case", ""),
+           "critical_speed_kmh": np.nan, "n": -1, "mode": -1, "f0_hz": np.nan, "label": ""}
+    if np.all(np.isnan(crit)):
+        return row
+    i, k = np.unravel_index(np.nanargmin(crit), crit.shape)
+    n = int(campbell_ds["n_backward"][i])
+    row.update(critical_speed_kmh=float(crit[i, k]), n=n, mode=int(campbell_ds["mode"][k]),
+               f0_hz=float(campbell_ds["f0"].sel(n=n).values[k]))
+    if "label" in campbell_ds:
+        row["label"] = str(campbell_ds["label"].sel(n=n).values[k])
+    return row

@@ -34,4 +34,5 @@ def all_outputs():
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
         ]
+    out += campbell_outputs()  # workflow/rules/campbell.smk
     return out

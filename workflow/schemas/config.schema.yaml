@@ -84,6 +84,13 @@ properties:
       n0: {type: number, minimum: 0, exclusiveMaximum: 1}
       n1: {type: number, minimum: 0, exclusiveMaximum: 1}
       n_ge2: {type: number, minimum: 0, exclusiveMaximum: 1}
+  campbell:
+    type: object
+    additionalProperties: false
+    description: natural frequencies versus speed and critical speeds (rotation stage)
+    properties:
+      critical_max_speed_kmh: {$ref: "#/$defs/positive", default: 4000.0, description: "highest train speed (km/h) searched for a critical speed"}
+      critical_step_kmh: {$ref: "#/$defs/positive", default: 10.0, description: "speed step (km/h) of the bracketing grid of the critical-speed search"}
   track:
     type: object
     description: paper Table 1; rail per unit length, pad and ballast per support spacing

@@ -1,0 +1,105 @@
+# Rotation stage (paper §4, Figs 2-4): natural frequencies versus speed for the effect cases,
+# both frames, critical speeds; figures and the critical-speed table.
+
+
+rule campbell:
+    input:
+        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        code=code("rotation"),
+    output:
+        f"{RESULTS}/{{wheel}}/campbell.nc",
+    params:
+        config_slice={
+            "study": {"campbell_speeds_kmh": config["study"]["campbell_speeds_kmh"]},
+            "campbell": config.get("campbell", {}),
+        },
+    log:
+        "logs/campbell/{wheel}.log",
+    benchmark:
+        "logs/campbell/{wheel}.benchmark.tsv"
+    script:
+        "../scripts/campbell.py"
+
+
+rule critical_speeds_table:
+    input:
+        campbell=expand(f"{RESULTS}/{{wheel}}/campbell.nc", wheel=WHEELS),
+        code=code("rotation"),
+    output:
+        f"{RESULTS}/tables/critical_speeds.csv",
+    params:
+        wheels=WHEELS,
+    log:
+        "logs/campbell/critical_speeds.log",
+    script:
+        "../scripts/critical_speeds_table.py"
+
+
+rule fig_campbell:
+    input:
+        campbell=f"{RESULTS}/{{wheel}}/campbell.nc",
+        code=code("plots_rotation"),
+    output:
+        f"{RESULTS}/figures/campbell_{{wheel}}.png",
+    params:
+        figure="campbell",
+    log:
+        "logs/figures/campbell_{wheel}.log",
+    script:
+        "../scripts/fig_rotation.py"
+
+
+rule fig02_frequency_shift_gyroscopic:
+    input:
+        campbell=f"{RESULTS}/straight_web/campbell.nc",
+        code=code("plots_rotation"),
+    output:
+        f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
+    params:
+        figure="fig02",
+    log:
+        "logs/figures/fig02.log",
+    script:
+        "../scripts/fig_rotation.py"
+
+
+rule fig03_frequency_shift_stress_stiffening:
+    input:
+        campbell=f"{RESULTS}/straight_web/campbell.nc",
+        code=code("plots_rotation"),
+    output:
+        f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
+    params:
+        figure="fig03",
+    log:
+        "logs/figures/fig03.log",
+    script:
+        "../scripts/fig_rotation.py"
+
+
+rule fig04_wheelset_modes_n0_n1:
+    input:
+        campbell=f"{RESULTS}/wheelset/campbell.nc",
+        code=code("plots_rotation"),
+    output:
+        f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
+    params:
+        figure="fig04",
+    log:
+        "logs/figures/fig04.log",
+    script:
+        "../scripts/fig_rotation.py"
+
+
+def campbell_outputs():
+    """Final outputs of the rotation stage for all_outputs()."""
+    out = [f"{RESULTS}/figures/campbell_{wheel}.png" for wheel in WHEELS]
+    out.append(f"{RESULTS}/tables/critical_speeds.csv")
+    if "straight_web" in WHEELS:
+        out += [
+            f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
+            f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
+        ]
+    if "wheelset" in WHEELS:
+        out.append(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png")
+    return out

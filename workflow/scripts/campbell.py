@@ -1,0 +1,18 @@
+"""Adapter of rule campbell: modes.nc -> campbell.nc (rollnoise.rotation.campbell)."""
+import logging
+
+from rollnoise import datasets, rotation
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO)  # noqa: F821
+sm = snakemake  # noqa: F821
+params = sm.params.config_slice
+options = params.get("campbell", {})
+modes = datasets.read(sm.input.modes)
+ds = rotation.campbell(
+    modes,
+    speeds_kmh=params["study"]["campbell_speeds_kmh"],
+    critical_max_speed_kmh=options.get("critical_max_speed_kmh", 4000.0),
+    critical_step_kmh=options.get("critical_step_kmh", 10.0),
+)
+logging.info("lowest critical speed: %s", rotation.critical_speed_summary(ds))
+datasets.write(ds, sm.output[0], params, [sm.input.modes])
