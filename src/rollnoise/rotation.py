@@ -522,3 +522,35 @@ def critical_speed_summary(campbell_ds: xr.Dataset) -> dict:
     if "label" in campbell_ds:
         row["label"] = str(campbell_ds["label"].sel(n=n).values[k])
     return row
+
+
+def shift_summary(campbell_ds: xr.Dataset, speed_kmh: float = 500.0,
+                  harmonics: Sequence[int] = (1, 2, 3, 4, 5), fmax_hz: float = 6000.0) -> dict:
+    """Measured frequency shifts of the paper's §4 at one speed (Lagrangian frame).
+
+    - ``split``: per label and |n|, the largest half split (f_{+n} − f_{−n})/2 of the modes
+      below fmax (case gyroscopic_centrifugal) relative to Ω/2π, with its sign (> 0: backward
+      wave higher, as radial modes);
+    - ``spin_softening_hz``: largest |f − f0| of case centrifugal;
+    - ``stress_stiffening_hz``: largest f − f0 of case centrifugal_stress_stiffening (Fig. 3).
+    """
+    lag = campbell_ds.sel(frame="lagrangian").sel(speed_kmh=speed_kmh, method="nearest")
+    rot_hz = float(lag["omega"]) / (2 * np.pi)
+    out = {"speed_kmh": float(lag["speed_kmh"]), "rotation_hz": rot_hz, "split": {}}
+    gc = lag["f"].sel(case="gyroscopic_centrifugal")
+    for n in harmonics:
+        f0 = campbell_ds["f0"].sel(n=n).values
+        labels = campbell_ds["label"].sel(n=n).values.astype(str)
+        half = (gc.sel(n=n).values - gc.sel(n=-n).values) / 2 / rot_hz
+        for label in np.unique(labels):
+            sel = (labels == label) & (f0 < fmax_hz)
+            if sel.any():
+                k = np.flatnonzero(sel)[np.argmax(np.abs(half[sel]))]
+                out["split"][(label, n)] = (float(half[k]), float(f0[k]))
+    below = campbell_ds["f0"] < fmax_hz
+    for key, case in (("spin_softening_hz", "centrifugal"),
+                      ("stress_stiffening_hz", "centrifugal_stress_stiffening")):
+        shift = (lag["f"].sel(case=case) - campbell_ds["f0"]).where(below)
+        out[key] = float(np.nanmax(np.abs(shift))) if key == "spin_softening_hz" else float(
+            np.nanmax(shift))
+    return out
