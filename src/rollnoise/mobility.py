@@ -1,0 +1,252 @@
+"""Wheel mobilities per speed as exact pole–residue models (paper eqs. 27–29, §3.1, §5.3).
+
+For every model and signed harmonic n the modal system of eq. (24) is diagonalised once, in the
+scaled state space of :mod:`rollnoise.rotation` (eq. 26 with damping), so that the modal
+amplitudes and the contact-point receptance are
+
+    q_n(ω) = Σ_k r_k (l_k · φ_n^H f) / (iω − λ_k),      α_n(ω) = Σ_k R_k / (iω − λ_k),
+
+with poles λ_k (rad/s), modal residues r_k, force residues l_k·φ^H e_d and contact residues
+R_k = (φ_c · r_k)(l_k · φ_c^*). The contact mobility is Y(ω) = iω Σ_n α_n(ω) (+ rigid body).
+
+Models (coordinate ``model``; DESIGN.md names), all with modal damping C̃_n of eq. (25):
+
+- ``nonrotating`` — eq. (28): Ω = 0.
+- ``moving_load`` — eq. (29): the non-rotating wheel under a load moving round it; the
+  receptance at ω is the non-rotating one at ω + nΩ (damping evaluated at i(ω + nΩ)), i.e. the
+  poles of ``nonrotating`` shifted by −inΩ, same residues. Resonances at f0 ± |n|Ω/2π.
+- ``eulerian`` — eq. (27), inertial frame with G and B (no K_Ω); damping evaluated at iω, the
+  frequency of the inertial frame (paper eq. 27). With G = B = 0 it has exactly the undamped
+  resonances of ``moving_load``; the damped responses differ only in iω versus i(ω + nΩ).
+- ``eulerian_stress_stiffening`` — eq. (27) with K_Ω as well.
+- ``moving_load_rotating_frame`` — the moving-load wheel observed in the rotating frame, as
+  TWINS does (§5.3). The contact force at ω excites harmonic n at the wheel-frame frequency
+  ω_L = ω + nΩ with the same modal amplitudes as ``moving_load``; the response of harmonic n
+  is assigned to the frequency ω + nΩ and its velocities are i(ω + nΩ) q
+  (``velocity_frequency_offset`` = nΩ). The contact-point mobility that enters the interaction
+  (eq. 30), a point fixed in space, is that of ``moving_load``.
+
+Directions are those of ``modes.contact_shape`` (radial = vertical, outward positive, i.e.
+downwards at the contact; axial = lateral, along the wheel's +z).
+
+Reciprocity: in the tilde form G̃_n = i·(real symmetric) so the modal dynamic stiffness of each
+harmonic is complex symmetric, and the radial and axial contact components of the modes are
+real; hence Y_vl = Y_lv for every model, rotating or not. Rotation breaks reciprocity only
+between a circumferential (tangential) direction and the meridian-plane ones: Y_θr = −Y_rθ ≠ 0.
+Passivity: for the non-rotating and Eulerian models Re Y_dd ≥ 0 per harmonic (the only
+dissipation is ω² q^H C̃ q); for the moving-load models per-harmonic terms may be negative
+below |n|Ω (the drive supplies power), the ±n sum is tested.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import xarray as xr
+
+from rollnoise import rotation
+
+MODELS = ("nonrotating", "moving_load", "eulerian", "eulerian_stress_stiffening",
+          "moving_load_rotating_frame")
+
+#: frame and effects of the modal system each model is built from
+MODEL_SYSTEMS = {
+    "nonrotating": ("lagrangian", (), False),
+    "moving_load": ("lagrangian", (), True),
+    "moving_load_rotating_frame": ("lagrangian", (), True),
+    "eulerian": ("eulerian", ("gyroscopic", "centrifugal"), False),
+    "eulerian_stress_stiffening": ("eulerian", rotation.EFFECTS, False),
+}
+
+
+def check_models(models: Sequence[str]) -> list[str]:
+    unknown = [m for m in models if m not in MODELS]
+    if unknown:
+        raise ValueError(f"study.models: unknown {unknown}; allowed: {', '.join(MODELS)}")
+    return list(models)
+
+
+def contact_shape(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Physical mode shapes at the contact node (mode, direction) of signed n (−n: conj)."""
+    shape = modes["contact_shape"].sel(n=abs(int(n))).transpose("mode", "direction").values
+    return np.conj(shape) if n < 0 else shape
+
+
+def pole_residue(system: rotation.ModalSystem, omega: float):
+    """Poles λ_k (2m,), right modal residues r_k (2m, m) and left factors l_k (2m, m).
+
+    From the scaled state matrix A (ω x = A x, x = (S q, ω q)) with damping: A = V Ω_k V⁻¹ and
+    q(ω) = −S⁻¹ V_q (ω − ω_k)⁻¹ (V⁻¹)_{:,v} F, so with λ_k = iω_k:
+    q = Σ_k r_k (l_k·F)/(iω − λ_k), r_k = −i S⁻¹ V[:m, k], l_k = (V⁻¹)[k, m:].
+    """
+    a = rotation.state_matrix(system, omega)[0]
+    values, vectors = np.linalg.eig(a)
+    inverse = np.linalg.inv(vectors)
+    size = len(system.omega0)
+    scale = rotation.state_scale(system.omega0)
+    right = (-1j * vectors[:size, :] / scale[:, None]).T
+    left = inverse[:, size:]
+    return 1j * values, right, left
+
+
+def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
+                       damping: Mapping[str, float] | None):
+    """Poles, modal, force and contact residues of one model and signed harmonic."""
+    frame, effects, moving = MODEL_SYSTEMS[model]
+    system = rotation.modal_system(modes, n, frame, effects, damping)
+    poles, right, left = pole_residue(system, 0.0 if frame == "lagrangian" else omega)
+    if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
+        poles = poles - 1j * n * omega
+    phi = contact_shape(modes, n)                                    # (mode, direction)
+    force = left @ np.conj(phi)                                       # (pole, force_dir)
+    response = right @ phi                                            # (pole, direction)
+    contact = response[:, :, None] * force[:, None, :]
+    return poles, right, force, contact
+
+
+def rigid_body_inverse_mass(mass: float, roll_inertia: float, half_spacing: float, r0: float,
+                            axial_outward: bool = True) -> np.ndarray:
+    """Wheelset rigid-body contact receptance times (iω)², (radial, axial)² (PHYSICS.md).
+
+    Free wheelset of mass M and roll inertia I_x, contact at lateral distance L from the centre
+    and r0 below the axle: [[1/M + L²/I_x, c], [c, 1/M + r0²/I_x]], c = −s L r0/I_x, with
+    radial outward (down at the contact) and s = +1 if the wheel's +z axis points away from
+    the wheelset centre (s = −1 otherwise). Derivation: u = t + φ x̂ × p, M_x = (p × F)·x̂.
+    """
+    if mass <= 0 or roll_inertia <= 0:
+        raise ValueError("wheelset: mass and roll_inertia must be > 0")
+    sign = 1.0 if axial_outward else -1.0
+    cross = -sign * half_spacing * r0 / roll_inertia
+    return np.array([[1 / mass + half_spacing**2 / roll_inertia, cross],
+                     [cross, 1 / mass + r0**2 / roll_inertia]])
+
+
+def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = MODELS,
+                   damping: Mapping[str, float] | None = None,
+                   harmonics: Sequence[int] | None = None,
+                   rigid_body: Mapping | None = None) -> xr.Dataset:
+    """Pole–residue models of the wheel for every model and signed n at one train speed.
+
+    ``damping``: ratios {n0, n1, n_ge2} of eq. (25) (None: undamped); ``rigid_body``: None or
+    {mass, roll_inertia, contact_half_spacing, axial_outward} for hub-clamped wheels.
+    """
+    models = check_models(models)
+    r0 = float(modes.attrs["r0"])
+    omega = float(rotation.angular_speed(speed_kmh, r0))
+    stored = [int(v) for v in modes["n"].values]
+    harmonics = [int(v) for v in (harmonics if harmonics is not None
+                                  else sorted({s * v for v in stored for s in (1, -1)}))]
+    size = modes.sizes["mode"]
+    directions = list(modes["contact_shape"]["direction"].values)
+    nd = len(directions)
+    shape = (len(models), len(harmonics), 2 * size)
+    poles = np.zeros(shape, dtype=complex)
+    modal = np.zeros(shape + (size,), dtype=complex)
+    force = np.zeros(shape + (nd,), dtype=complex)
+    contact = np.zeros(shape + (nd, nd), dtype=complex)
+    offset = np.zeros(shape[:2])
+    for i, model in enumerate(models):
+        for j, n in enumerate(harmonics):
+            poles[i, j], modal[i, j], force[i, j], contact[i, j] = model_pole_residue(
+                modes, n, omega, model, damping)
+            if model == "moving_load_rotating_frame":
+                offset[i, j] = n * omega
+    coords = {"model": models, "n": harmonics, "pole": np.arange(2 * size),
+              "mode": modes["mode"].values, "direction": directions,
+              "force_direction": directions}
+    ds = xr.Dataset(coords=coords)
+    ds["poles"] = (("model", "n", "pole"), poles,
+                   {"units": "rad s-1", "long_name": "poles lambda_k (response ~ 1/(i omega - "
+                    "lambda_k))"})
+    ds["modal_residue"] = (("model", "n", "pole", "mode"), modal,
+                           {"units": "rad s-1", "long_name": "right residue r_k of the modal "
+                            "amplitudes: q = sum_k r_k (force_residue . f)/(i omega - lambda_k)"})
+    ds["force_residue"] = (("model", "n", "pole", "force_direction"), force,
+                           {"units": "kg-1/2", "long_name": "left residue l_k . phi^H e_d of a "
+                            "unit contact force"})
+    ds["contact_residue"] = (("model", "n", "pole", "direction", "force_direction"), contact,
+                             {"units": "m N-1 rad s-1", "long_name": "contact receptance "
+                              "residues R_k: alpha = sum_k R_k/(i omega - lambda_k)"})
+    ds["velocity_frequency_offset"] = (("model", "n"), offset, {
+        "units": "rad s-1", "long_name": "the response of harmonic n is assigned to omega + "
+        "offset and its velocity is i (omega + offset) q (rotating-frame models)"})
+    inv_mass = np.zeros((nd, nd))
+    if rigid_body:
+        if directions[:2] != ["radial", "axial"]:
+            raise ValueError("rigid body terms need contact directions (radial, axial)")
+        inv_mass[:2, :2] = rigid_body_inverse_mass(
+            rigid_body["mass"], rigid_body["roll_inertia"], rigid_body["contact_half_spacing"],
+            r0, rigid_body.get("axial_outward", True))
+    ds["rigid_body_inverse_mass"] = (("direction", "force_direction"), inv_mass, {
+        "units": "kg-1", "long_name": "wheelset rigid-body receptance times (i omega)^2"})
+    ds.attrs.update(speed_kmh=float(speed_kmh), omega=omega, r0=r0,
+                    damping="none" if damping is None else repr(dict(damping)))
+    return ds
+
+
+def sample(mob: xr.Dataset, frequency, chunk: int = 1024, per_harmonic: bool = False,
+           rigid_body: bool = True) -> xr.DataArray:
+    """Contact mobility Y (model, frequency, direction, force_direction) in m s-1 N-1.
+
+    Y(ω) = iω [Σ_{n,k} R_k/(iω − λ_k) + rigid/(iω)²], evaluated in frequency chunks (memory
+    ∝ chunk × poles) as one matrix product per chunk. ``per_harmonic`` keeps n (no rigid body).
+    """
+    frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
+    poles = mob["poles"].values                                      # (model, n, pole)
+    res = mob["contact_residue"].values                              # (model, n, pole, d, d)
+    nm, nn, npole = poles.shape
+    nd = res.shape[-1]
+    if per_harmonic:
+        out = np.empty((nm, nn, len(frequency), nd, nd), dtype=complex)
+    else:
+        out = np.empty((nm, len(frequency), nd, nd), dtype=complex)
+        flat_poles = poles.reshape(nm, nn * npole)
+        flat_res = res.reshape(nm, nn * npole, nd * nd)
+    inv_mass = mob["rigid_body_inverse_mass"].values.reshape(nd * nd)
+    for start in range(0, len(frequency), chunk):
+        sl = slice(start, start + chunk)
+        iw = 2j * np.pi * frequency[sl]
+        for i in range(nm):
+            if per_harmonic:
+                kernel = 1 / (iw[None, :, None] - poles[i][:, None, :])     # (n, f, pole)
+                y = iw[None, :, None] * np.matmul(kernel, res[i].reshape(nn, npole, nd * nd))
+                out[i, :, sl] = y.reshape(nn, -1, nd, nd)
+            else:
+                kernel = 1 / (iw[:, None] - flat_poles[i][None, :])          # (f, poles)
+                y = iw[:, None] * (kernel @ flat_res[i])
+                if rigid_body:
+                    y = y + inv_mass[None, :] / iw[:, None]
+                out[i, sl] = y.reshape(-1, nd, nd)
+    dims = (("model", "n", "frequency", "direction", "force_direction") if per_harmonic
+            else ("model", "frequency", "direction", "force_direction"))
+    coords = {"model": mob["model"].values, "frequency": frequency,
+              "direction": mob["direction"].values,
+              "force_direction": mob["force_direction"].values}
+    if per_harmonic:
+        coords["n"] = mob["n"].values
+    return xr.DataArray(out, dims=dims, coords=coords, name="mobility",
+                        attrs={"units": "m s-1 N-1", "long_name": "wheel contact mobility"})
+
+
+def direct_contact_mobility(modes: xr.Dataset, speed_kmh: float, model: str, frequency,
+                            damping: Mapping[str, float] | None = None,
+                            harmonics: Sequence[int] | None = None) -> np.ndarray:
+    """Reference: batched per-frequency solve of eq. (27)/(28)/(29), summed over n (no rigid
+    body): (frequency, direction, force_direction). For benchmarks and checks only."""
+    frame, effects, moving = MODEL_SYSTEMS[check_models([model])[0]]
+    r0 = float(modes.attrs["r0"])
+    omega = float(rotation.angular_speed(speed_kmh, r0))
+    w = 2 * np.pi * np.atleast_1d(np.asarray(frequency, dtype=float))
+    stored = [int(v) for v in modes["n"].values]
+    harmonics = harmonics if harmonics is not None else sorted(
+        {s * v for v in stored for s in (1, -1)})
+    total = 0
+    for n in harmonics:
+        system = rotation.modal_system(modes, n, frame, effects, damping)
+        shifted = w + n * omega if moving else w
+        dyn = system.dynamic_stiffness(0.0 if frame == "lagrangian" else omega, shifted)
+        phi = contact_shape(modes, n)
+        q = np.linalg.solve(dyn, np.broadcast_to(np.conj(phi), dyn.shape[:1] + phi.shape))
+        total = total + 1j * w[:, None, None] * np.einsum("md,fme->fde", phi, q)
+    return total
