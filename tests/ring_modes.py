@@ -21,8 +21,10 @@ import xarray as xr
 STEEL = {"E": 2.1e11, "rho": 7850.0}
 
 
-def ring_parameters(radius=0.5, width=0.05, height=0.05, foundation=7e7, extension_factor=1.0):
-    """Section properties of a rectangular ring (height radial, width axial) and springs."""
+def ring_parameters(radius=0.5, width=0.05, height=0.05, foundation=7e7, extension_factor=1.0,
+                    coupling=0.0):
+    """Section properties of a rectangular ring (height radial, width axial) and springs;
+    ``coupling`` × foundation is a radial–axial foundation coupling (couples w and c)."""
     area = width * height
     return {
         "R": radius,
@@ -30,7 +32,7 @@ def ring_parameters(radius=0.5, width=0.05, height=0.05, foundation=7e7, extensi
         "EA": STEEL["E"] * area * extension_factor,
         "EI": STEEL["E"] * width * height**3 / 12,      # in-plane bending
         "EIz": STEEL["E"] * height * width**3 / 12,     # out-of-plane bending
-        "k_r": foundation, "k_t": foundation, "k_z": foundation,
+        "k_r": foundation, "k_t": foundation, "k_z": foundation, "k_rz": coupling * foundation,
     }
 
 
@@ -48,7 +50,8 @@ def physical_matrices(p: dict, n: int) -> dict:
         return np.outer(b.conj(), b)
 
     K = length * (p["EA"] * outer(membrane) + p["EI"] * outer(bending)
-                  + p["EIz"] * outer(axial) + np.diag([p["k_r"], p["k_t"], p["k_z"]]))
+                  + p["EIz"] * outer(axial) + np.diag([p["k_r"], p["k_t"], p["k_z"]])
+                  + p["k_rz"] * (np.eye(3)[[0, 2]][::-1].T @ np.eye(3)[[0, 2]]))
     M = length * p["rhoA"] * np.eye(3)
     J = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
     G = length * p["rhoA"] * J

@@ -1,0 +1,204 @@
+"""Wheel mobility pole–residue models (paper eqs. 27–29) against direct solves and limits."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from ring_modes import ring_modes, ring_parameters
+from rollnoise import mobility as mb
+
+DAMPING = {"n0": 1e-3, "n1": 1e-2, "n_ge2": 1e-4}
+RNG = np.random.default_rng(5)
+FREQ = RNG.uniform(10.0, 10000.0, 200)
+
+
+@pytest.fixture(scope="module")
+def ring():
+    return ring_modes(ring_parameters(coupling=0.3), n_max=5)
+
+
+def _direct(modes, speed_kmh, model, freq, damping=DAMPING, effects_override=None):
+    """Independent reference: eqs. (27)-(29) assembled from the Dataset arrays and solved at
+    each frequency (no use of rotation.modal_system)."""
+    omega = speed_kmh / 3.6 / modes.attrs["r0"]
+    w = 2 * np.pi * freq
+    xi = {0: damping["n0"], 1: damping["n1"]}
+    total = 0
+    for n in range(-int(modes.n.max()), int(modes.n.max()) + 1):
+        h = modes.sel(n=abs(n))
+        cj = np.conj if n < 0 else (lambda x: x)
+        w0 = 2 * np.pi * h["f0"].values
+        eye = np.eye(len(w0))
+        k = np.diag(w0**2)
+        c = np.diag(2 * xi.get(abs(n), damping["n_ge2"]) * w0)
+        g, b, kg = (cj(h[v].values) for v in ("gyroscopic", "centrifugal", "geometric_stiffness"))
+        phi = cj(h["contact_shape"].transpose("mode", "direction").values)
+        if model in ("nonrotating", "moving_load", "moving_load_rotating_frame"):
+            ws = w + n * omega if model != "nonrotating" else w
+            dyn = -ws[:, None, None] ** 2 * eye + 1j * ws[:, None, None] * c + k
+        else:
+            effects = effects_override if effects_override is not None else (
+                {"g", "b", "k"} if model == "eulerian_stress_stiffening" else {"g", "b"})
+            g = g if "g" in effects else 0 * g
+            b = b if "b" in effects else 0 * b
+            kg = kg if "k" in effects else 0 * kg
+            g_n = g + 1j * n * eye                               # eq. (21)
+            b_n = b - 2j * n * g - (1j * n) ** 2 * eye
+            dyn = (-w[:, None, None] ** 2 * eye + 1j * w[:, None, None] * (c + 2 * omega * g_n)
+                   + k + omega**2 * kg - omega**2 * b_n)
+        alpha = np.einsum("md,fme->fde", phi, np.linalg.inv(dyn) @ np.conj(phi))
+        total = total + 1j * w[:, None, None] * alpha
+    return total
+
+
+@pytest.mark.parametrize("speed", [0.0, 80.0, 500.0])
+def test_pole_residue_equals_direct_solve(ring, speed):
+    mob = mb.wheel_mobility(ring, speed, damping=DAMPING)
+    y = mb.sample(mob, FREQ, chunk=64, rigid_body=False)
+    for model in mb.MODELS:
+        ref = _direct(ring, speed, model, FREQ)
+        got = y.sel(model=model).values
+        err = np.abs(got - ref) / np.abs(ref).max()
+        assert err.max() < 1e-8, (model, speed, err.max())
+
+
+def test_zero_speed_limit_is_nonrotating(ring):
+    mob = mb.wheel_mobility(ring, 1e-6, damping=DAMPING)
+    y = mb.sample(mob, FREQ)
+    ref = y.sel(model="nonrotating").values
+    for model in mb.MODELS:
+        np.testing.assert_allclose(y.sel(model=model).values, ref, rtol=1e-6,
+                                   atol=1e-6 * np.abs(ref).max())
+
+
+def test_moving_load_resonances_at_f0_shifted(ring):
+    speed = 300.0
+    mob = mb.wheel_mobility(ring, speed, models=["moving_load"], damping=None)
+    omega = mob.attrs["omega"]
+    for n in mob["n"].values:
+        f0 = ring["f0"].sel(n=abs(n)).values
+        res = np.sort(mob["poles"].sel(model="moving_load", n=n).values.imag / (2 * np.pi))
+        expected = np.sort(np.concatenate([f0, -f0]) - n * omega / (2 * np.pi))
+        np.testing.assert_allclose(res, expected, rtol=0, atol=1e-9 * f0.max())
+        # positive resonances are f0 ± |n|Ω/2π: backward lower, forward higher
+        np.testing.assert_allclose(np.sort(res[res > 0]) if n == 0 else
+                                   np.sort(res[len(f0):]), np.sort(f0 - n * omega / (2 * np.pi)),
+                                   atol=1e-9 * f0.max())
+
+
+def test_eulerian_without_inertial_terms_has_moving_load_undamped_resonances(ring):
+    """G = B = 0: eq. (27) poles equal eq. (29) poles when undamped (damping convention: the
+    Eulerian model evaluates C at iω, the moving load at i(ω + nΩ)); damped responses match
+    their own direct solves."""
+    from rollnoise import rotation
+
+    speed = 400.0
+    omega = float(rotation.angular_speed(speed, ring.attrs["r0"]))
+    for n in (-3, 2, 5):
+        sys_e = rotation.modal_system(ring, n, "eulerian", (), None)
+        poles_e = mb.pole_residue(sys_e, omega)[0]
+        ml = mb.model_pole_residue(ring, n, omega, "moving_load", None)[0]
+        np.testing.assert_allclose(np.sort_complex(poles_e), np.sort_complex(ml), rtol=0,
+                                   atol=1e-9 * np.abs(ml).max())
+    # damped: the Eulerian model with effects off differs from the moving load (damping
+    # evaluated at iω instead of i(ω+nΩ)), and each equals its own direct solve
+    mob_e = xr.Dataset()
+    sys_d = {n: rotation.modal_system(ring, n, "eulerian", (), DAMPING) for n in range(-5, 6)}
+    y_e = 0
+    w = 2 * np.pi * FREQ
+    for n, s in sys_d.items():
+        poles, right, left = mb.pole_residue(s, omega)
+        phi = mb.contact_shape(ring, n)
+        res = (right @ phi)[:, :, None] * (left @ np.conj(phi))[:, None, :]
+        y_e = y_e + 1j * w[:, None, None] * np.einsum("fk,kde->fde",
+                                                      1 / (1j * w[:, None] - poles), res)
+    del mob_e
+    ref = _direct(ring, speed, "eulerian", FREQ, effects_override=set())
+    np.testing.assert_allclose(y_e, ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max())
+    ml = _direct(ring, speed, "moving_load", FREQ)
+    assert np.abs(y_e - ml).max() > 1e-6 * np.abs(ml).max()
+
+
+def test_reciprocity_vertical_lateral_all_models(ring):
+    mob = mb.wheel_mobility(ring, 500.0, damping=DAMPING)
+    y = mb.sample(mob, FREQ)
+    vl = y.sel(direction="radial", force_direction="axial").values
+    lv = y.sel(direction="axial", force_direction="radial").values
+    np.testing.assert_allclose(vl, lv, rtol=1e-9, atol=1e-9 * np.abs(vl).max())
+    assert np.abs(vl).max() > 0
+
+
+def test_rotation_makes_circumferential_coupling_antisymmetric():
+    """With a circumferential contact direction: reciprocal (Y_θr = Y_rθ = 0) without rotation,
+    antisymmetric and non-zero under rotation (gyroscopic non-reciprocity)."""
+    modes = ring_modes(n_max=4)
+    S = np.array([1.0, 1j, 1.0])
+    # physical shapes (radial, circumferential, axial) from the ring construction
+    shape = modes["contact_shape"].values
+    circ = []
+    for n in modes["n"].values:
+        import scipy.linalg
+
+        from ring_modes import physical_matrices, ring_parameters
+        mats = physical_matrices(ring_parameters(), n)
+        k_t = (np.diag(S.conj()) @ mats["K"] @ np.diag(S)).real
+        _, v = scipy.linalg.eigh(k_t, np.diag(S.conj()) @ mats["M"] @ np.diag(S))
+        v = v * np.sign(v[np.argmax(np.abs(v), axis=0), np.arange(3)])
+        circ.append((S[:, None] * v)[1])
+    full = np.concatenate([shape[:, :, :1], np.array(circ)[:, :, None], shape[:, :, 1:]], axis=2)
+    modes = modes.drop_vars("contact_shape").drop_dims("direction")
+    modes["contact_shape"] = (("n", "mode", "direction"), full,
+                              {"units": "1", "long_name": "contact shape"})
+    modes = modes.assign_coords(direction=["radial", "circumferential", "axial"])
+    for speed in (0.0, 300.0):
+        mob = mb.wheel_mobility(modes, speed, damping=DAMPING)
+        y = mb.sample(mob, FREQ)
+        rt = y.sel(direction="radial", force_direction="circumferential").values
+        tr = y.sel(direction="circumferential", force_direction="radial").values
+        scale = np.abs(y.sel(direction="radial", force_direction="radial").values).max()
+        if speed == 0.0:
+            assert np.abs(rt).max() < 1e-12 * scale and np.abs(tr).max() < 1e-12 * scale
+        else:
+            np.testing.assert_allclose(tr, -rt, rtol=1e-9, atol=1e-12 * scale)
+            assert np.abs(rt).max() > 1e-6 * scale
+
+
+@pytest.mark.parametrize("speed", [10.0, 80.0, 500.0])
+def test_passivity(ring, speed):
+    mob = mb.wheel_mobility(ring, speed, damping=DAMPING)
+    f = np.arange(10.0, 10000.0, 0.5)
+    y = mb.sample(mob, f)
+    for d in ("radial", "axial"):
+        assert np.all(y.sel(direction=d, force_direction=d).values.real >= 0), (speed, d)
+
+
+def test_rigid_body_receptance_signs():
+    """Free rigid wheelset: receptance from Newton-Euler for a contact at (y = L, Z = -r0)
+    with +z axial outward equals rigid_body_inverse_mass / (iω)²."""
+    mass, inertia, L, r0 = 1200.0, 500.0, 0.75, 0.435
+    # generalized coordinates (t_y, t_Z, phi); contact displacement u = T q
+    T = np.array([[1.0, 0.0, r0], [0.0, 1.0, L]])        # rows: u_y, u_Z
+    minv = np.diag([1 / mass, 1 / mass, 1 / inertia])
+    alpha_global = T @ minv @ T.T                        # times (iω)^-2; (y, Z)
+    # wheel directions: radial outward = -Z (down), axial = +y (outward for the wheel at +L)
+    P = np.array([[0.0, -1.0], [1.0, 0.0]])              # (radial, axial) from (y, Z)
+    expected = P @ alpha_global @ P.T
+    np.testing.assert_allclose(mb.rigid_body_inverse_mass(mass, inertia, L, r0, True), expected)
+    flip = np.diag([1.0, -1.0])
+    np.testing.assert_allclose(mb.rigid_body_inverse_mass(mass, inertia, L, r0, False),
+                               flip @ expected @ flip)
+
+
+def test_sample_chunking_and_per_harmonic_sum(ring):
+    mob = mb.wheel_mobility(ring, 200.0, damping=DAMPING)
+    a = mb.sample(mob, FREQ, chunk=7, rigid_body=False)
+    b = mb.sample(mob, FREQ, chunk=4096, rigid_body=False)
+    c = mb.sample(mob, FREQ, per_harmonic=True).sum("n")
+    np.testing.assert_allclose(a.values, b.values, rtol=1e-12)
+    np.testing.assert_allclose(c.transpose(*b.dims).values, b.values, rtol=1e-10,
+                               atol=1e-14 * np.abs(b.values).max())
+
+
+def test_unknown_model_error(ring):
+    with pytest.raises(ValueError, match="unknown"):
+        mb.wheel_mobility(ring, 100.0, models=["rotating"])
