@@ -14,6 +14,7 @@ include: "workflow/rules/mesh.smk"
 include: "workflow/rules/matrices.smk"
 include: "workflow/rules/modes.smk"
 include: "workflow/rules/campbell.smk"
+include: "workflow/rules/mobility.smk"
 
 
 rule all:

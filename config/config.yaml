@@ -45,6 +45,15 @@ damping:             # modal damping ratios, paper eq. (25)
   n1: 1.0e-2
   n_ge2: 1.0e-4
 
+# Wheelset rigid-body motion added to the contact mobility of hub-clamped wheels (PHYSICS.md).
+# MODEL ASSUMPTION: representative high-speed wheelset values, not computed from our geometry.
+wheelset_rigid_body:
+  apply_to: [straight_web, curved_web]
+  mass: 1300.0                  # kg
+  roll_inertia: 500.0           # kg m^2, about the track's longitudinal axis
+  contact_half_spacing: 0.75    # m, lateral distance of the contact from the wheelset centre
+  axial_outward: true           # the wheel's +z points away from the wheelset centre (profiles)
+
 # Paper Table 1. Rail properties per unit length; pad and ballast per sleeper (support spacing).
 track:
   support_spacing: 0.6          # m

@@ -35,4 +35,5 @@ def all_outputs():
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
         ]
     out += campbell_outputs()  # workflow/rules/campbell.smk
+    out += mobility_outputs()  # workflow/rules/mobility.smk
     return out

@@ -91,6 +91,17 @@ properties:
     properties:
       critical_max_speed_kmh: {$ref: "#/$defs/positive", default: 4000.0, description: "highest train speed (km/h) searched for a critical speed"}
       critical_step_kmh: {$ref: "#/$defs/positive", default: 10.0, description: "speed step (km/h) of the bracketing grid of the critical-speed search"}
+  wheelset_rigid_body:
+    type: object
+    additionalProperties: false
+    required: [apply_to, mass, roll_inertia, contact_half_spacing]
+    description: wheelset rigid-body terms added to hub-clamped wheels (PHYSICS.md)
+    properties:
+      apply_to: {type: array, items: {type: string}, description: wheels that get the terms}
+      mass: {$ref: "#/$defs/positive", description: "wheelset mass (kg)"}
+      roll_inertia: {$ref: "#/$defs/positive", description: "roll inertia about the longitudinal axis (kg m^2)"}
+      contact_half_spacing: {$ref: "#/$defs/positive", description: "lateral distance of the contact point from the wheelset centre (m)"}
+      axial_outward: {type: boolean, default: true, description: "the wheel's +z axis points away from the wheelset centre"}
   track:
     type: object
     description: paper Table 1; rail per unit length, pad and ballast per support spacing
