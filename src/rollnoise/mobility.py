@@ -185,7 +185,7 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     return ds
 
 
-def sample(mob: xr.Dataset, frequency, chunk: int = 1024, per_harmonic: bool = False,
+def sample(mob: xr.Dataset, frequency, chunk: int = 512, per_harmonic: bool = False,
            rigid_body: bool = True) -> xr.DataArray:
     """Contact mobility Y (model, frequency, direction, force_direction) in m s-1 N-1.
 
@@ -213,8 +213,10 @@ def sample(mob: xr.Dataset, frequency, chunk: int = 1024, per_harmonic: bool = F
                 y = iw[None, :, None] * np.matmul(kernel, res[i].reshape(nn, npole, nd * nd))
                 out[i, :, sl] = y.reshape(nn, -1, nd, nd)
             else:
-                kernel = 1 / (iw[:, None] - flat_poles[i][None, :])          # (f, poles)
-                y = iw[:, None] * (kernel @ flat_res[i])
+                kernel = np.subtract(iw[:, None], flat_poles[i][None, :])     # (f, poles)
+                np.reciprocal(kernel, out=kernel)
+                y = np.matmul(kernel, flat_res[i])
+                y *= iw[:, None]
                 if rigid_body:
                     y = y + inv_mass[None, :] / iw[:, None]
                 out[i, sl] = y.reshape(-1, nd, nd)
