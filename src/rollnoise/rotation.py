@@ -525,14 +525,17 @@ def critical_speed_summary(campbell_ds: xr.Dataset) -> dict:
 
 
 def shift_summary(campbell_ds: xr.Dataset, speed_kmh: float = 500.0,
-                  harmonics: Sequence[int] = (1, 2, 3, 4, 5), fmax_hz: float = 6000.0) -> dict:
-    """Measured frequency shifts of the paper's §4 at one speed (Lagrangian frame).
+                  harmonics: Sequence[int] = (1, 2, 3, 4, 5), fmax_hz: float = 6000.0,
+                  rigid_below_hz: float = 1.0) -> dict:
+    """Measured frequency shifts of the paper's §4 at one speed (Lagrangian frame), over the
+    elastic modes (rigid_below_hz ≤ f0 < fmax_hz).
 
     - ``split``: per label and |n|, the largest half split (f_{+n} − f_{−n})/2 of the modes
       below fmax (case gyroscopic_centrifugal) relative to Ω/2π, with its sign (> 0: backward
       wave higher, as radial modes);
     - ``spin_softening_hz``: largest |f − f0| of case centrifugal;
-    - ``stress_stiffening_hz``: largest f − f0 of case centrifugal_stress_stiffening (Fig. 3).
+    - ``stress_stiffening_hz``: largest f − f0 of case centrifugal_stress_stiffening (Fig. 3);
+    - the same with suffix ``_figure`` over the harmonics of the paper's figures only.
     """
     lag = campbell_ds.sel(frame="lagrangian").sel(speed_kmh=speed_kmh, method="nearest")
     rot_hz = float(lag["omega"]) / (2 * np.pi)
@@ -543,14 +546,16 @@ def shift_summary(campbell_ds: xr.Dataset, speed_kmh: float = 500.0,
         labels = campbell_ds["label"].sel(n=n).values.astype(str)
         half = (gc.sel(n=n).values - gc.sel(n=-n).values) / 2 / rot_hz
         for label in np.unique(labels):
-            sel = (labels == label) & (f0 < fmax_hz)
+            sel = (labels == label) & (f0 < fmax_hz) & (f0 >= rigid_below_hz)
             if sel.any():
                 k = np.flatnonzero(sel)[np.argmax(np.abs(half[sel]))]
                 out["split"][(label, n)] = (float(half[k]), float(f0[k]))
-    below = campbell_ds["f0"] < fmax_hz
+    below = (campbell_ds["f0"] < fmax_hz) & (campbell_ds["f0"] >= rigid_below_hz)
+    in_figure = np.isin(np.abs(campbell_ds["n"]), list(harmonics))
     for key, case in (("spin_softening_hz", "centrifugal"),
                       ("stress_stiffening_hz", "centrifugal_stress_stiffening")):
         shift = (lag["f"].sel(case=case) - campbell_ds["f0"]).where(below)
-        out[key] = float(np.nanmax(np.abs(shift))) if key == "spin_softening_hz" else float(
-            np.nanmax(shift))
+        for suffix, values in (("", shift.values), ("_figure", shift.values[in_figure])):
+            out[key + suffix] = (float(np.nanmax(np.abs(values))) if key == "spin_softening_hz"
+                                 else float(np.nanmax(values)))
     return out

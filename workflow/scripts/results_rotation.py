@@ -32,10 +32,12 @@ def markdown(files: dict) -> str:
         for speed in (350.0, 500.0):
             s = rotation.shift_summary(ds, speed_kmh=speed)
             lines += [f"### {s['speed_kmh']:.0f} km/h (Ω/2π = {s['rotation_hz']:.2f} Hz)", "",
-                      f"- largest spin-softening shift (B only): {s['spin_softening_hz']:.3f} Hz "
-                      "(paper: < 1 Hz)",
-                      f"- largest stress-stiffening + spin-softening shift (G = 0): "
-                      f"{s['stress_stiffening_hz']:.2f} Hz (paper: ≈ 10 Hz at 500 km/h, "
+                      f"- largest spin-softening shift (B only), elastic modes below 6 kHz: "
+                      f"all n {s['spin_softening_hz']:.3f} Hz; 1 ≤ |n| ≤ 5 "
+                      f"{s['spin_softening_hz_figure']:.3f} Hz (paper: < 1 Hz)",
+                      f"- largest stress-stiffening + spin-softening shift (G = 0): all n "
+                      f"{s['stress_stiffening_hz']:.2f} Hz; 1 ≤ |n| ≤ 5 "
+                      f"{s['stress_stiffening_hz_figure']:.2f} Hz (paper: ≈ 10 Hz at 500 km/h, "
                       "≈ 5 Hz at 350 km/h)", ""]
             if speed == 500.0:
                 lines += ["Half split (f₊ₙ − f₋ₙ)/2 relative to Ω/2π (largest over modes below "
