@@ -58,27 +58,33 @@ track:
     ballast_stiffness: 2.0e+8         # N/m per half sleeper
     ballast_loss_factor: 1.0
   lateral:
-    rail_bending_stiffness: 1.07e+6
-    rail_rotational_inertia: 0.04
-    pad_stiffness: 5.0e+7
-    ballast_stiffness: 3.5e+7
+    rail_bending_stiffness: 1.07e+6   # N m^2
+    rail_rotational_inertia: 0.04    # kg m
+    pad_stiffness: 5.0e+7             # N/m per sleeper
+    ballast_stiffness: 3.5e+7         # N/m per half sleeper
     ballast_loss_factor: 2.0
 
 contact:
-  load: 5.0e+4                   # N per wheel
+  load: 5.0e+4                  # N, static normal load per wheel
+  wheel_rolling_radius: 0.435   # m, wheel radius at the contact (= r0 of the wheel profiles)
   rail_head_radius: 0.3         # m, transverse radius of the rail head (model assumption)
   wheel_transverse_radius: .inf # m, transverse radius of the wheel tread (conical: infinite)
   creep_coefficient_c22: 4.11   # Kalker C22 for nu = 0.3, a/b = 1.28
   filter:
-    method: dprs                # dprs | analytic
+    method: dprs                # dprs | analytic: which filter the response stage applies
     lateral_correlation: fully_correlated   # fully_correlated | isotropic
-    correlation_length: null    # m, for isotropic
-    grid: 41                    # springs per patch axis
+    correlation_length: null    # m, isotropic only: exponential correlation length
+    grid: 801                   # springs (cells) per patch axis; resolves 0.2 mm wavelengths
+    lateral_points: 801         # k_y quadrature points (isotropic only)
+    band_samples: 64            # Gauss-Legendre wavenumbers per band for the band average
 
 roughness:
-  spectrum: iso3095_2013        # iso3095_2013 | file
-  file: null                    # CSV: wavelength_m, level_db (dB re 1 um)
-  extrapolation: constant       # constant end levels outside 40-0.315 cm
+  spectrum: iso3095_2013        # iso3095_2013 | file: the combined (or rail) roughness
+  file: null                    # CSV: wavelength_m, level_db (dB re 1 um), wavelengths increasing
+  wheel_file: null              # optional CSV of a second (wheel) spectrum, added energetically
+  extrapolation: constant       # constant | slope | none, outside the given wavelengths
+  wavelength_min_m: 2.0e-4      # nominal centre of the shortest wavelength band (m)
+  wavelength_max_m: 16.0        # nominal centre of the longest wavelength band (m)
 
 radiation:
   model: efficiency             # efficiency (eq. 36 with BEM sigma) | modal (radiation resistance)

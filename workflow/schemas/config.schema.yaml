@@ -7,6 +7,17 @@ $defs:
   positive: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
   loss_factor: {type: number, minimum: 0, description: "loss factor (1)"}
+  track_direction:
+    type: object
+    additionalProperties: false
+    required: [rail_bending_stiffness, rail_rotational_inertia, pad_stiffness,
+               ballast_stiffness, ballast_loss_factor]
+    properties:
+      rail_bending_stiffness: {$ref: "#/$defs/positive", description: "rail bending stiffness EI (N m^2)"}
+      rail_rotational_inertia: {$ref: "#/$defs/positive", description: "rail rotational inertia rho*I (kg m)"}
+      pad_stiffness: {$ref: "#/$defs/positive", description: "rail pad stiffness per support k_p (N/m)"}
+      ballast_stiffness: {$ref: "#/$defs/positive", description: "ballast stiffness per half sleeper k_b (N/m)"}
+      ballast_loss_factor: {$ref: "#/$defs/loss_factor", description: "ballast loss factor eta_b (1)"}
 properties:
   results_dir: {type: string, default: results, description: folder of generated results}
   wheels_dir: {type: string, default: config/wheels, description: folder of wheel profile files}
@@ -86,13 +97,63 @@ properties:
       n_ge2: {type: number, minimum: 0, exclusiveMaximum: 1}
   track:
     type: object
-    description: paper Table 1; rail per unit length, pad and ballast per support spacing
+    additionalProperties: false
+    description: >-
+      paper Table 1: infinite Timoshenko rail on a continuous pad-sleeper-ballast support;
+      rail properties per unit length, pad and ballast per support (sleeper) spacing
+    required: [support_spacing, sleeper_mass, rail_mass_per_length, rail_shear_stiffness,
+               rail_shear_coefficient, rail_loss_factor, pad_loss_factor, cross_factor,
+               vertical, lateral]
+    properties:
+      support_spacing: {$ref: "#/$defs/positive", description: "sleeper spacing d (m)"}
+      sleeper_mass: {$ref: "#/$defs/positive", description: "half-sleeper mass M_s (kg)"}
+      rail_mass_per_length: {$ref: "#/$defs/positive", description: "rail mass per length rho*A (kg/m)"}
+      rail_shear_stiffness: {$ref: "#/$defs/positive", description: "rail shear stiffness G*A (N)"}
+      rail_shear_coefficient: {$ref: "#/$defs/positive", description: "Timoshenko shear coefficient kappa (1)"}
+      rail_loss_factor: {$ref: "#/$defs/loss_factor", description: "rail loss factor eta_r on EI (1)"}
+      pad_loss_factor: {$ref: "#/$defs/loss_factor", description: "rail pad loss factor eta_p (1)"}
+      cross_factor:
+        type: number
+        minimum: 0
+        maximum: 1
+        description: "c in the cross mobility Y_vl = c*sqrt(Y_v*Y_l) (1); model assumption"
+      vertical: {$ref: "#/$defs/track_direction", description: vertical bending and support}
+      lateral: {$ref: "#/$defs/track_direction", description: lateral bending and support}
   contact:
     type: object
-    description: Hertz contact, lateral contact and contact filter
+    additionalProperties: false
+    description: Hertz contact, lateral contact (spring and creep) and contact filter
+    required: [load, wheel_rolling_radius, rail_head_radius, wheel_transverse_radius,
+               creep_coefficient_c22, filter]
+    properties:
+      load: {$ref: "#/$defs/positive", description: "static normal load per wheel P (N)"}
+      wheel_rolling_radius: {$ref: "#/$defs/positive", description: "wheel radius at the contact (m)"}
+      rail_head_radius: {$ref: "#/$defs/positive", description: "transverse rail head radius (m)"}
+      wheel_transverse_radius: {$ref: "#/$defs/positive", description: "transverse tread radius (m); .inf for a conical tread"}
+      creep_coefficient_c22: {$ref: "#/$defs/positive", description: "Kalker creep coefficient C22 (1)"}
+      filter:
+        type: object
+        additionalProperties: false
+        required: [method, lateral_correlation, grid]
+        properties:
+          method: {enum: [dprs, analytic], description: contact filter applied by the response stage}
+          lateral_correlation: {enum: [fully_correlated, isotropic], description: lateral roughness correlation of the DPRS filter}
+          correlation_length: {type: ["number", "null"], exclusiveMinimum: 0, description: "isotropic correlation length (m)"}
+          grid: {type: integer, minimum: 11, description: "springs (cells) per patch axis (1)"}
+          lateral_points: {type: integer, minimum: 101, default: 801, description: "lateral wavenumber quadrature points (1)"}
+          band_samples: {type: integer, minimum: 8, default: 64, description: "wavenumbers per band for band averages (1)"}
   roughness:
     type: object
-    description: combined wheel and rail roughness
+    additionalProperties: false
+    description: combined wheel and rail roughness in one-third-octave wavelength bands
+    required: [spectrum, extrapolation, wavelength_min_m, wavelength_max_m]
+    properties:
+      spectrum: {enum: [iso3095_2013, file], description: "main spectrum: ISO 3095:2013 limit or a CSV file"}
+      file: {type: ["string", "null"], description: "CSV (wavelength_m, level_db in dB re 1 um) when spectrum is file"}
+      wheel_file: {type: ["string", "null"], description: "optional second spectrum CSV, added energetically"}
+      extrapolation: {enum: [constant, slope, none], description: "outside the given wavelengths: end levels, end slope, or an error"}
+      wavelength_min_m: {$ref: "#/$defs/positive", description: "shortest nominal band-centre wavelength (m)"}
+      wavelength_max_m: {$ref: "#/$defs/positive", description: "longest nominal band-centre wavelength (m)"}
   radiation:
     type: object
     description: sound radiation model and air properties

@@ -1,0 +1,155 @@
+"""Track: infinite Timoshenko rail on a continuous two-layer (pad–sleeper–ballast) support.
+
+Vertical and lateral bending are solved separately (paper §3.1, Table 1, config ``track``);
+the vertical/lateral cross mobility is the scaled geometric average Y_vl = c·√(Y_v Y_l)
+(paper §3.1 after TWINS; c = ``track.cross_factor`` is a model assumption, PHYSICS.md).
+Time dependence e^{iωt}, waves w ∝ e^{−ikx}; all functions are vectorised over frequency.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import xarray as xr
+
+from rollnoise.config import ConfigError
+
+DIRECTIONS = ("vertical", "lateral")
+COMMON_KEYS = ("support_spacing", "sleeper_mass", "rail_mass_per_length", "rail_shear_stiffness",
+               "rail_shear_coefficient", "rail_loss_factor", "pad_loss_factor", "cross_factor")
+DIRECTION_KEYS = ("rail_bending_stiffness", "rail_rotational_inertia", "pad_stiffness",
+                  "ballast_stiffness", "ballast_loss_factor")
+POSITIVE_KEYS = ("support_spacing", "sleeper_mass", "rail_mass_per_length", "rail_shear_stiffness",
+                 "rail_shear_coefficient", "rail_bending_stiffness", "rail_rotational_inertia",
+                 "pad_stiffness", "ballast_stiffness")
+
+
+def check_track(params: Mapping, source: str = "config") -> None:
+    """Raise :class:`ConfigError` naming ``source`` and the key for a bad ``track`` value."""
+    def need(mapping, key, where):
+        if key not in mapping:
+            raise ConfigError(f"{source}: {where}{key} is missing (see paper Table 1)")
+        value = mapping[key]
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"{source}: {where}{key} = {value!r} must be a number")
+        if key in POSITIVE_KEYS and not value > 0:
+            raise ConfigError(f"{source}: {where}{key} = {value} must be > 0 (a stiffness, "
+                              "mass or length; give the physical, positive value)")
+        if key.endswith("loss_factor") and not value >= 0:
+            raise ConfigError(f"{source}: {where}{key} = {value} must be >= 0 (a negative loss "
+                              "factor creates energy)")
+        if key == "cross_factor" and not 0 <= value <= 1:
+            raise ConfigError(f"{source}: {where}{key} = {value} must lie in [0, 1]")
+
+    for key in COMMON_KEYS:
+        need(params, key, "track.")
+    for direction in DIRECTIONS:
+        if not isinstance(params.get(direction), Mapping):
+            raise ConfigError(f"{source}: track.{direction} is missing (a mapping of "
+                              f"{', '.join(DIRECTION_KEYS)})")
+        for key in DIRECTION_KEYS:
+            need(params[direction], key, f"track.{direction}.")
+
+
+def support_stiffness(omega, pad_stiffness, pad_loss_factor, ballast_stiffness,
+                      ballast_loss_factor, sleeper_mass, support_spacing):
+    """Two-layer support stiffness per rail length (N/m²), PHYSICS.md "Track":
+
+    s(ω) = s_p (s_b − m_s ω²)/(s_p + s_b − m_s ω²), s_p = k_p(1+iη_p)/d, s_b = k_b(1+iη_b)/d,
+    m_s = M_s/d.
+    """
+    omega = np.asarray(omega, dtype=float)
+    s_p = pad_stiffness * (1 + 1j * pad_loss_factor) / support_spacing
+    s_b = ballast_stiffness * (1 + 1j * ballast_loss_factor) / support_spacing
+    lower = s_b - sleeper_mass / support_spacing * omega**2
+    return s_p * lower / (s_p + lower)
+
+
+def timoshenko_wavenumbers(omega, bending_stiffness, shear_stiffness, mass_per_length,
+                           rotational_inertia, support):
+    """The two decaying wavenumbers k_j (Im k_j < 0) of k⁴ + c2 k² + c3 = 0 and c1.
+
+    PHYSICS.md "Track": c1 = κGA/EI − ρIω²/EI, c2 = (s − ρAω²)/κGA − ρIω²/EI,
+    c3 = (s − ρAω²)(κGA − ρIω²)/(κGA EI). ``shear_stiffness`` is κGA; ``bending_stiffness``
+    may be complex, EI(1+iη). Returns ``k`` with shape (2, *omega.shape) and ``c1``.
+    """
+    omega2 = np.asarray(omega, dtype=float) ** 2
+    ei, kga = bending_stiffness, shear_stiffness
+    dynamic = support - mass_per_length * omega2
+    c1 = (kga - rotational_inertia * omega2) / ei
+    c2 = dynamic / kga - rotational_inertia * omega2 / ei
+    c3 = dynamic * (kga - rotational_inertia * omega2) / (kga * ei)
+    root = np.sqrt(c2 * c2 - 4 * c3 + 0j)
+    # numerically stable quadratic: the larger root by addition, the other from the product
+    root = np.where(np.real(np.conj(c2) * root) >= 0, root, -root)
+    big = -(c2 + root) / 2
+    small = np.divide(c3, big, out=np.zeros_like(big), where=big != 0)
+    k = np.sqrt(np.stack([big, small]))
+    k = np.where(k.imag > 0, -k, k)
+    return k, c1
+
+
+def timoshenko_point_receptance(omega, bending_stiffness, shear_stiffness, mass_per_length,
+                                rotational_inertia, support):
+    """Driving-point receptance α(0) (m/N) by residues, PHYSICS.md "Track":
+
+    α = (−i/(2κGA)) Σ_j (k_j² + c1)/(k_j (k_j² − k_m²)), m ≠ j.
+    """
+    (k1, k2), c1 = timoshenko_wavenumbers(omega, bending_stiffness, shear_stiffness,
+                                          mass_per_length, rotational_inertia, support)
+    gap = k1 * k1 - k2 * k2
+    terms = (k1 * k1 + c1) / k1 - (k2 * k2 + c1) / k2
+    return -0.5j / shear_stiffness * terms / gap
+
+
+def direction_parameters(params: Mapping, direction: str) -> dict:
+    """Beam and support parameters of one direction from the ``track`` config slice."""
+    local = params[direction]
+    return {
+        "bending_stiffness": local["rail_bending_stiffness"] * (1 + 1j * params["rail_loss_factor"]),
+        "shear_stiffness": params["rail_shear_coefficient"] * params["rail_shear_stiffness"],
+        "mass_per_length": params["rail_mass_per_length"],
+        "rotational_inertia": local["rail_rotational_inertia"],
+        "support": {
+            "pad_stiffness": local["pad_stiffness"], "pad_loss_factor": params["pad_loss_factor"],
+            "ballast_stiffness": local["ballast_stiffness"],
+            "ballast_loss_factor": local["ballast_loss_factor"],
+            "sleeper_mass": params["sleeper_mass"], "support_spacing": params["support_spacing"],
+        },
+    }
+
+
+def rail_point_mobility(frequency, params: Mapping, direction: str) -> np.ndarray:
+    """Driving-point mobility iωα (m/(N s)) of the rail in ``direction`` at ``frequency`` (Hz)."""
+    omega = 2 * np.pi * np.asarray(frequency, dtype=float)
+    p = direction_parameters(params, direction)
+    support = support_stiffness(omega, **p.pop("support"))
+    return 1j * omega * timoshenko_point_receptance(omega, support=support, **p)
+
+
+def cross_mobility(vertical, lateral, factor):
+    """Scaled geometric average Y_vl = c·√Y_v·√Y_l (paper §3.1; model assumption for c).
+
+    Each square root is principal; with Re Y ≥ 0 both lie within ±45°, so the product is the
+    continuous branch of √(Y_v Y_l) with Re ≥ 0.
+    """
+    return factor * np.sqrt(vertical) * np.sqrt(lateral)
+
+
+def rail_mobility(frequency, params: Mapping, source: str = "config") -> xr.Dataset:
+    """Rail point mobilities (vertical, lateral, cross; complex, m/(N s)) versus frequency."""
+    check_track(params, source)
+    frequency = np.asarray(frequency, dtype=float)
+    vertical = rail_point_mobility(frequency, params, "vertical")
+    lateral = rail_point_mobility(frequency, params, "lateral")
+    cross = cross_mobility(vertical, lateral, params["cross_factor"])
+    coords = {"frequency": ("frequency", frequency, {"units": "Hz", "long_name": "frequency"})}
+    attrs = {"units": "m/(N s)"}
+    return xr.Dataset({
+        "vertical": ("frequency", vertical, {**attrs, "long_name": "vertical rail point mobility"}),
+        "lateral": ("frequency", lateral, {**attrs, "long_name": "lateral rail point mobility"}),
+        "cross": ("frequency", cross, {**attrs, "long_name":
+                                       "vertical/lateral rail cross mobility c*sqrt(Yv*Yl)"}),
+    }, coords=coords, attrs={"model": "Timoshenko beam on continuous pad-sleeper-ballast support",
+                             "cross_factor": params["cross_factor"]})
