@@ -75,7 +75,6 @@ contact:
     lateral_correlation: fully_correlated   # fully_correlated | isotropic
     correlation_length: null    # m, isotropic only: exponential correlation length
     grid: 801                   # springs (cells) per patch axis; resolves 0.2 mm wavelengths
-    lateral_points: 801         # k_y quadrature points (isotropic only)
     band_samples: 64            # Gauss-Legendre wavenumbers per band for the band average
 
 roughness:

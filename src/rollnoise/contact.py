@@ -186,7 +186,7 @@ def lateral_spectrum(kx, ky, correlation_length: float):
 
 def dprs_filter(wavenumber, hertz: HertzContact, points: int,
                 correlation: str = "fully_correlated", correlation_length: float | None = None,
-                lateral_points: int = 801, chunk: int = 256):
+                lateral_step: float = 0.02, chunk: int = 128):
     """|H(k_x)|² of the DPRS bed in the small-roughness (linear) limit, numerically on the grid.
 
     A roughness component r = cos(k_x x + k_y y + φ) moves the loaded bed (load held constant)
@@ -194,6 +194,8 @@ def dprs_filter(wavenumber, hertz: HertzContact, points: int,
     of the weights, W(k_x, k_y) = Σ w cos(k_x x) cos(k_y y)/Σ w (the bed is even in x and y;
     cells integrated exactly), gives |H|² = |W(k_x, 0)|² for fully correlated roughness and
     |H|² = ∫ L(k_y|k_x) |W(k_x, k_y)|² dk_y for isotropic roughness (:func:`lateral_spectrum`).
+    The k_y integral uses k_y = c sinh(u), trapezoid with step ``lateral_step`` in u, c a
+    quarter of the smaller of β and 1/b, out to 200/b + 100 β (beyond, |W|² is negligible).
     """
     kx = np.atleast_1d(np.asarray(wavenumber, dtype=float))
     x, y, w = spring_bed(hertz, points)
@@ -205,19 +207,17 @@ def dprs_filter(wavenumber, hertz: HertzContact, points: int,
         raise ValueError(f"lateral correlation {correlation!r}: use one of {CORRELATIONS}")
     if not correlation_length or correlation_length <= 0:
         raise ValueError("isotropic lateral correlation needs a positive correlation_length (m)")
-    # k_y = c sinh(u): fine near 0 (resolves W on the patch scale 1/b), wide enough to hold
-    # the lateral spectrum (width β) out to 1e3 β_max; trapezoid in u.
-    scale = 0.25 / hertz.b
-    beta_max = np.sqrt(kx.max() ** 2 + correlation_length**-2.0)
-    u_max = np.arcsinh(1e3 * beta_max / scale)
-    u = np.linspace(-u_max, u_max, lateral_points)
-    ky = scale * np.sinh(u)
-    jacobian = scale * np.cosh(u) * (u[1] - u[0])
-    ey = _cell_transform(ky, y, 2 * hertz.b / points)
+    order = np.argsort(kx)
     out = np.empty(kx.size)
     for start in range(0, kx.size, chunk):
-        part = slice(start, start + chunk)
-        transform = (ex[part] @ w) @ ey.T
+        part = order[start:start + chunk]
+        beta = np.sqrt(kx[part] ** 2 + correlation_length**-2.0)
+        scale = 0.25 * min(beta.min(), 1.0 / hertz.b)
+        u_max = np.arcsinh((200.0 / hertz.b + 100.0 * beta.max()) / scale)
+        u = np.linspace(-u_max, u_max, 2 * int(np.ceil(u_max / lateral_step)) + 1)
+        ky = scale * np.sinh(u)
+        jacobian = scale * np.cosh(u) * (u[1] - u[0])
+        transform = (ex[part] @ w) @ _cell_transform(ky, y, 2 * hertz.b / points).T
         out[part] = (lateral_spectrum(kx[part], ky, correlation_length) * transform**2
                      ) @ jacobian
     return out
@@ -253,7 +253,7 @@ def contact_filter(params: Mapping, material: Mapping, wavelength_range: Mapping
 
     def dprs(k):
         return dprs_filter(k, hertz, filt["grid"], filt["lateral_correlation"],
-                           filt.get("correlation_length"), filt.get("lateral_points", 801))
+                           filt.get("correlation_length"))
 
     dprs_band = band_filter(dprs, wl["lower"], wl["upper"], samples)
     analytic_band = band_filter(lambda k: analytic_filter(k, hertz.a), wl["lower"], wl["upper"],

@@ -140,7 +140,6 @@ properties:
           lateral_correlation: {enum: [fully_correlated, isotropic], description: lateral roughness correlation of the DPRS filter}
           correlation_length: {type: ["number", "null"], exclusiveMinimum: 0, description: "isotropic correlation length (m)"}
           grid: {type: integer, minimum: 11, description: "springs (cells) per patch axis (1)"}
-          lateral_points: {type: integer, minimum: 101, default: 801, description: "lateral wavenumber quadrature points (1)"}
           band_samples: {type: integer, minimum: 8, default: 64, description: "wavenumbers per band for band averages (1)"}
   roughness:
     type: object
