@@ -83,16 +83,32 @@ def read_spectrum_csv(path: str | os.PathLike, key: str = "roughness.file"
     return wavelength, level
 
 
+def snap_to_band_centres(log_wavelength):
+    """Nominal band labels (e.g. 0.315 cm) to the exact centres 10^(x/10) m (0.3162 cm).
+
+    A given wavelength within 0.005 decades (1.2 %, more than any R10 rounding) of an exact
+    centre is taken as that band's centre, so a spectrum tabulated at nominal wavelengths
+    keeps its values exactly on its bands.
+    """
+    x = 10.0 * np.asarray(log_wavelength, dtype=float)
+    nearest = np.rint(x)
+    return np.where(np.abs(x - nearest) < 0.05, nearest, x) / 10.0
+
+
 def band_levels(wavelength, level_db, centres, extrapolation: str = "constant",
                 source: str = "roughness") -> np.ndarray:
-    """Levels at band-centre wavelengths: linear in dB versus log10 λ, with ``extrapolation``."""
+    """Levels at band-centre wavelengths: linear in dB versus log10 λ, with ``extrapolation``.
+
+    Given wavelengths at nominal band labels are first snapped to exact centres
+    (:func:`snap_to_band_centres`).
+    """
     if extrapolation not in EXTRAPOLATIONS:
         raise ConfigError(f"{source}: roughness.extrapolation = {extrapolation!r}; use one of "
                           f"{EXTRAPOLATIONS}")
-    x, y = np.log10(np.asarray(wavelength, dtype=float)), np.asarray(level_db, dtype=float)
+    x = snap_to_band_centres(np.log10(np.asarray(wavelength, dtype=float)))
+    y = np.asarray(level_db, dtype=float)
     xc = np.log10(np.asarray(centres, dtype=float))
-    # a band whose exact centre is within rounding of a given nominal wavelength is inside
-    tol = 0.05  # decades; half a third-octave band is 0.05 decades
+    tol = 0.05  # decades = half a band: a band centre this close to the data is not outside
     out = np.interp(xc, x, y)
     below, above = xc < x[0] - 1e-9, xc > x[-1] + 1e-9
     if extrapolation == "none" and (np.any(xc < x[0] - tol) or np.any(xc > x[-1] + tol)):
