@@ -13,6 +13,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/mesh.smk"
 include: "workflow/rules/matrices.smk"
 include: "workflow/rules/modes.smk"
+include: "workflow/rules/track.smk"
 
 
 rule all:

@@ -339,3 +339,12 @@ def contact_mobility_from_dataset(ds: xr.Dataset, speed_kmh: float) -> np.ndarra
     out[:, 0, 0] = ds["contact_vertical"].values
     out[:, 1, 1] = ds["contact_lateral"].values + creep
     return out
+
+
+# Published comparison curve (CNOSSOS-EU Annex A3 contact filter, 920 mm wheel, 50 kN),
+# band-averaged, PHYSICS.md "Contact filter": wavelength (m) -> dB
+CNOSSOS_A3_FILTER = {
+    0.08: -0.3, 0.063: -0.6, 0.05: -1.1, 0.04: -1.3, 0.0315: -3.5, 0.025: -5.3, 0.02: -8.0,
+    0.016: -12.0, 0.0125: -16.8, 0.01: -17.7, 0.008: -18.0, 0.0063: -21.5, 0.005: -21.8,
+    0.004: -22.8, 0.00315: -24.0, 0.0025: -24.5, 0.002: -25.0, 0.0016: -27.3,
+}

@@ -107,7 +107,8 @@ def direction_parameters(params: Mapping, direction: str) -> dict:
     """Beam and support parameters of one direction from the ``track`` config slice."""
     local = params[direction]
     return {
-        "bending_stiffness": local["rail_bending_stiffness"] * (1 + 1j * params["rail_loss_factor"]),
+        "bending_stiffness": local["rail_bending_stiffness"]
+        * (1 + 1j * params["rail_loss_factor"]),
         "shear_stiffness": params["rail_shear_coefficient"] * params["rail_shear_stiffness"],
         "mass_per_length": params["rail_mass_per_length"],
         "rotational_inertia": local["rail_rotational_inertia"],
@@ -153,3 +154,77 @@ def rail_mobility(frequency, params: Mapping, source: str = "config") -> xr.Data
                                        "vertical/lateral rail cross mobility c*sqrt(Yv*Yl)"}),
     }, coords=coords, attrs={"model": "Timoshenko beam on continuous pad-sleeper-ballast support",
                              "cross_factor": params["cross_factor"]})
+
+
+TABLE1_ROWS = (
+    # (label, key or (direction, key), unit, scale to the unit)
+    ("Rail bending stiffness", "rail_bending_stiffness", "MN m^2", 1e-6),
+    ("Rail mass per unit length", "rail_mass_per_length", "kg/m", 1.0),
+    ("Rail shear stiffness", "rail_shear_stiffness", "MN", 1e-6),
+    ("Rail shear coefficient", "rail_shear_coefficient", "-", 1.0),
+    ("Rail rotational inertia", "rail_rotational_inertia", "kg m", 1.0),
+    ("Rail damping loss factor", "rail_loss_factor", "-", 1.0),
+    ("Rail pad stiffness", "pad_stiffness", "MN/m", 1e-6),
+    ("Rail pad damping loss factor", "pad_loss_factor", "-", 1.0),
+    ("Sleeper mass (half sleeper)", "sleeper_mass", "kg", 1.0),
+    ("Ballast stiffness (half sleeper)", "ballast_stiffness", "MN/m", 1e-6),
+    ("Ballast damping loss factor", "ballast_loss_factor", "-", 1.0),
+    ("Support spacing", "support_spacing", "m", 1.0),
+    ("Cross mobility factor (model assumption)", "cross_factor", "-", 1.0),
+)
+
+
+def track_parameter_table(params: Mapping):
+    """Paper Table 1 regenerated from the ``track`` config: parameter, vertical, lateral, unit.
+
+    A quantity common to both directions is given once, in the vertical column.
+    """
+    import pandas as pd
+
+    rows = []
+    for label, key, unit, scale in TABLE1_ROWS:
+        if key in DIRECTION_KEYS:
+            vertical = params["vertical"][key] * scale
+            lateral = params["lateral"][key] * scale
+        else:
+            vertical, lateral = params[key] * scale, None
+        rows.append({"parameter": label, "vertical": vertical, "lateral": lateral,
+                     "unit": unit})
+    return pd.DataFrame(rows)
+
+
+def track_dataset(frequency, params: Mapping, contact_params: Mapping, material: Mapping,
+                  speeds_kmh, plot_frequency=None, source: str = "config") -> xr.Dataset:
+    """``track.nc``: rail and contact mobilities on the analysis grid and on a plot grid.
+
+    Variables on ``frequency``: rail ``vertical``, ``lateral``, ``cross`` and contact
+    ``contact_vertical``, ``contact_lateral`` (spring part); ``creep_mobility`` (speed_kmh)
+    completes the lateral contact mobility
+    (:func:`rollnoise.contact.contact_mobility_from_dataset`).
+    The same mobilities on ``frequency_plot`` (log-spaced) carry the suffix ``_plot``.
+    """
+    from rollnoise import contact
+
+    rail = rail_mobility(frequency, params, source)
+    cont = contact.contact_mobilities(frequency, speeds_kmh, contact_params, material, source)
+    ds = xr.merge([rail, cont], combine_attrs="drop_conflicts")
+    if plot_frequency is not None:
+        plot = xr.merge([rail_mobility(plot_frequency, params, source),
+                         contact.contact_mobilities(plot_frequency, speeds_kmh, contact_params,
+                                                    material, source)[
+                             ["contact_vertical", "contact_lateral"]]])
+        plot = plot.rename({"frequency": "frequency_plot"})
+        for name in ("vertical", "lateral", "cross", "contact_vertical", "contact_lateral"):
+            ds[f"{name}_plot"] = plot[name]
+        ds["frequency_plot"].attrs = {"units": "Hz", "long_name": "frequency (log grid, plots)"}
+    ds.attrs.update(rail.attrs)
+    return ds
+
+
+def rail_mobility_matrix(ds: xr.Dataset) -> np.ndarray:
+    """2×2 rail mobility (frequency, 2, 2), order (vertical, lateral), of :func:`track_dataset`."""
+    out = np.empty((ds.sizes["frequency"], 2, 2), dtype=complex)
+    out[:, 0, 0] = ds["vertical"].values
+    out[:, 1, 1] = ds["lateral"].values
+    out[:, 0, 1] = out[:, 1, 0] = ds["cross"].values
+    return out

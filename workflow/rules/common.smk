@@ -3,12 +3,15 @@
 import os
 
 from rollnoise.config import check_config
+from rollnoise.stage_checks import check_track_stage_config
 
 SRC = "src/rollnoise"
 WHEELS = config["study"]["wheels"]
 RESULTS = config.get("results_dir", "results")
 
-check_config(config, source=", ".join(map(str, workflow.overwrite_configfiles or ["config/config.yaml"])))
+CONFIG_SOURCE = ", ".join(map(str, workflow.overwrite_configfiles or ["config/config.yaml"]))
+check_config(config, source=CONFIG_SOURCE)
+check_track_stage_config(config, source=CONFIG_SOURCE)
 
 
 def cfg(*keys):
@@ -34,4 +37,13 @@ def all_outputs():
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
         ]
+    out += [
+        f"{RESULTS}/track.nc",
+        f"{RESULTS}/contact_filter.nc",
+        f"{RESULTS}/roughness.nc",
+        f"{RESULTS}/tables/table01_track_parameters.csv",
+        f"{RESULTS}/figures/track_mobility.png",
+        f"{RESULTS}/figures/contact_filter.png",
+        f"{RESULTS}/figures/roughness.png",
+    ]
     return out

@@ -1,0 +1,90 @@
+"""Figures of the track stage: rail and contact mobilities, contact filter, roughness.
+
+One function per figure, taking Datasets and returning a matplotlib Figure (kept apart from
+``plots.py`` for now; to be folded into it).
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+
+from rollnoise.contact import CNOSSOS_A3_FILTER
+
+
+def plot_track_mobility(ds: xr.Dataset, speed_kmh: float | None = None) -> plt.Figure:
+    """Magnitude and phase of rail vertical, lateral, cross and contact mobilities."""
+    f = ds["frequency_plot"].values
+    fig, (mag, phase) = plt.subplots(2, 1, figsize=(7, 7), sharex=True,
+                                     gridspec_kw={"height_ratios": [2, 1]})
+    curves = [("vertical_plot", "rail, vertical", "C0", "-"),
+              ("lateral_plot", "rail, lateral", "C1", "-"),
+              ("cross_plot", f"rail, cross (c = {ds.attrs.get('cross_factor', '?')})", "C2", "-"),
+              ("contact_vertical_plot", "contact, vertical", "C0", ":")]
+    for name, label, colour, style in curves:
+        y = ds[name].values
+        mag.loglog(f, np.abs(y), style, color=colour, label=label)
+        phase.semilogx(f, np.angle(y, deg=True), style, color=colour)
+    if speed_kmh is None:
+        speed_kmh = float(ds["speed_kmh"].values[len(ds["speed_kmh"]) // 2])
+    lateral_contact = ds["contact_lateral_plot"].values + float(
+        ds["creep_mobility"].sel(speed_kmh=speed_kmh, method="nearest"))
+    mag.loglog(f, np.abs(lateral_contact), ":", color="C1",
+               label=f"contact, lateral ({speed_kmh:g} km/h)")
+    phase.semilogx(f, np.angle(lateral_contact, deg=True), ":", color="C1")
+    mag.set_ylabel("|Y| (m/(N s))")
+    mag.legend(fontsize=8)
+    mag.grid(True, which="both", alpha=0.3)
+    phase.set_ylabel("phase (°)")
+    phase.set_xlabel("frequency (Hz)")
+    phase.set_ylim(-95, 95)
+    phase.grid(True, which="both", alpha=0.3)
+    mag.set_title("Track point mobilities (Timoshenko rail, two-layer support) and contact")
+    fig.tight_layout()
+    return fig
+
+
+def plot_contact_filter(ds: xr.Dataset) -> plt.Figure:
+    """Band-averaged contact filter: DPRS, analytic, and the CNOSSOS comparison curve."""
+    wavelength_mm = ds["wavelength_band"].values * 1e3
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.semilogx(wavelength_mm, ds["dprs_db"], "o-", ms=3,
+                label=f"DPRS, linear limit ({ds.attrs['lateral_correlation']})")
+    ax.semilogx(wavelength_mm, ds["analytic_db"], "s--", ms=3,
+                label="analytic 3(sin q − q cos q)/q³")
+    ref_wl = np.array(list(CNOSSOS_A3_FILTER)) * 1e3
+    ax.semilogx(ref_wl, list(CNOSSOS_A3_FILTER.values()), "k^-", ms=4,
+                label="CNOSSOS A3 (920 mm wheel, 50 kN)")
+    ax.set_xlim(wavelength_mm.min(), min(wavelength_mm.max(), 1000))
+    ax.set_ylim(max(-60, float(np.min(ds["dprs_db"])) - 5), 3)
+    ax.invert_xaxis()
+    ax.set_xlabel("wavelength (mm)")
+    ax.set_ylabel("contact filter 10 log10 |H|² (dB)")
+    ax.set_title(f"Contact filter, a = {ds.attrs['a'] * 1e3:.2f} mm, b = "
+                 f"{ds.attrs['b'] * 1e3:.2f} mm")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def plot_roughness(ds: xr.Dataset, filter_ds: xr.Dataset | None = None) -> plt.Figure:
+    """Roughness spectrum per wavelength band (combined, components, and filtered)."""
+    wavelength_cm = ds["wavelength_band"].values * 1e2
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.semilogx(wavelength_cm, ds["level_db"], "o-", ms=3, label="combined roughness")
+    for name in ds.data_vars:
+        if name.startswith("level_") and name != "level_db":
+            ax.semilogx(wavelength_cm, ds[name], "--", label=ds[name].attrs["long_name"])
+    if filter_ds is not None:
+        eq = ds["level_db"] + filter_ds["filter_db"].reindex_like(ds["level_db"], method=None)
+        ax.semilogx(wavelength_cm, eq, "s:", ms=3, label="with contact filter")
+    ax.invert_xaxis()
+    ax.set_xlabel("wavelength (cm)")
+    ax.set_ylabel("roughness level (dB re 1 µm)")
+    ax.set_title(f"Roughness ({ds.attrs['spectrum']}, extrapolation {ds.attrs['extrapolation']})")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,117 @@
+# Stage track: rail and contact mobilities, contact filter, roughness, Table 1 and figures.
+
+
+def roughness_files(wildcards):
+    """CSV spectra named in config roughness (inputs, so editing one reruns the stage)."""
+    r = config["roughness"]
+    files = [r["file"]] if r["spectrum"] == "file" and r.get("file") else []
+    return files + ([r["wheel_file"]] if r.get("wheel_file") else [])
+
+
+rule track:
+    input:
+        code=code("track", "contact", "bands", "config"),
+    params:
+        config_slice=cfg("track", "contact", "material", "frequency"),
+        speeds_kmh=config["study"]["speeds_kmh"],
+    output:
+        f"{RESULTS}/track.nc",
+    log:
+        "logs/track.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/track.tsv"
+    script:
+        "../scripts/track.py"
+
+
+rule contact_filter:
+    input:
+        code=code("contact", "bands", "config"),
+    params:
+        config_slice=cfg("contact", "material"),
+        wavelength_range={k: config["roughness"][k] for k in ("wavelength_min_m", "wavelength_max_m")},
+    output:
+        f"{RESULTS}/contact_filter.nc",
+    log:
+        "logs/contact_filter.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/contact_filter.tsv"
+    script:
+        "../scripts/contact_filter.py"
+
+
+rule roughness:
+    input:
+        spectra=roughness_files,
+        code=code("roughness", "bands", "config"),
+    params:
+        config_slice=cfg("roughness"),
+    output:
+        f"{RESULTS}/roughness.nc",
+    log:
+        "logs/roughness.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/roughness.tsv"
+    script:
+        "../scripts/roughness.py"
+
+
+rule table_track:
+    input:
+        code=code("track", "config"),
+    params:
+        config_slice=cfg("track"),
+    output:
+        f"{RESULTS}/tables/table01_track_parameters.csv",
+    log:
+        "logs/table_track.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/table_track.tsv"
+    script:
+        "../scripts/table_track.py"
+
+
+rule figure_track_mobility:
+    input:
+        track=f"{RESULTS}/track.nc",
+        code=code("plots_track", "contact"),
+    output:
+        report(f"{RESULTS}/figures/track_mobility.png", caption="../report/track_mobility.rst",
+               category="Track"),
+    log:
+        "logs/figure_track_mobility.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_track_mobility.tsv"
+    script:
+        "../scripts/figure_track.py"
+
+
+rule figure_contact_filter:
+    input:
+        contact_filter=f"{RESULTS}/contact_filter.nc",
+        code=code("plots_track", "contact"),
+    output:
+        report(f"{RESULTS}/figures/contact_filter.png", caption="../report/contact_filter.rst",
+               category="Track"),
+    log:
+        "logs/figure_contact_filter.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_contact_filter.tsv"
+    script:
+        "../scripts/figure_track.py"
+
+
+rule figure_roughness:
+    input:
+        roughness=f"{RESULTS}/roughness.nc",
+        contact_filter=f"{RESULTS}/contact_filter.nc",
+        code=code("plots_track", "contact"),
+    output:
+        report(f"{RESULTS}/figures/roughness.png", caption="../report/roughness.rst",
+               category="Track"),
+    log:
+        "logs/figure_roughness.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_roughness.tsv"
+    script:
+        "../scripts/figure_track.py"

@@ -1,0 +1,15 @@
+"""Rules figure_track_mobility, figure_contact_filter, figure_roughness (rollnoise.plots_track)."""
+
+from rollnoise import datasets, plots_track
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+if sm.rule == "figure_track_mobility":
+    fig = plots_track.plot_track_mobility(datasets.read(sm.input.track))
+elif sm.rule == "figure_contact_filter":
+    fig = plots_track.plot_contact_filter(datasets.read(sm.input.contact_filter))
+else:
+    fig = plots_track.plot_roughness(datasets.read(sm.input.roughness),
+                                     datasets.read(sm.input.contact_filter))
+fig.savefig(sm.output[0], dpi=150)
+with open(sm.log[0], "w") as log:
+    log.write(f"wrote {sm.output[0]}\n")
