@@ -174,3 +174,29 @@ def test_schema_rejects_negative_stiffness_and_loss_factor():
         target[path[-1]] = value
         with pytest.raises(jsonschema.ValidationError):
             jsonschema.validate(bad, schema)
+
+
+def test_track_dataset_writes_and_assembles_matrices(tmp_path):
+    from rollnoise import contact, datasets
+
+    config = yaml.safe_load(open("config/config.yaml"))
+    f = np.linspace(10.0, 20.0, 101)
+    ds = track.track_dataset(f, TRACK, config["contact"], config["material"], [80.0, 160.0],
+                             plot_frequency=np.geomspace(10, 1e4, 7))
+    back = datasets.read(datasets.write(ds, tmp_path / "track.nc", {"track": TRACK}))
+    y_rail = track.rail_mobility_matrix(back)
+    np.testing.assert_array_equal(y_rail[:, 0, 1], y_rail[:, 1, 0])
+    np.testing.assert_array_equal(y_rail[:, 0, 0], track.rail_point_mobility(f, TRACK,
+                                                                             "vertical"))
+    y_c = contact.contact_mobility_from_dataset(back, 160.0)
+    assert np.all(y_c[:, 1, 1].real == float(back.creep_mobility.sel(speed_kmh=160.0)))
+    assert back.vertical_plot.sizes["frequency_plot"] == 7
+
+
+def test_table1_regenerated_from_config():
+    table = track.track_parameter_table(TRACK).set_index("parameter")
+    assert table.loc["Rail bending stiffness", "vertical"] == pytest.approx(6.42)
+    assert table.loc["Rail bending stiffness", "lateral"] == pytest.approx(1.07)
+    assert table.loc["Rail shear stiffness", "vertical"] == pytest.approx(617.0)
+    assert table.loc["Ballast damping loss factor", "lateral"] == pytest.approx(2.0)
+    assert table.loc["Rail pad stiffness", "unit"] == "MN/m"
