@@ -1,0 +1,24 @@
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+from rollnoise import contact, plots_track, roughness, track  # noqa: E402
+
+CONFIG = yaml.safe_load(open("config/config.yaml"))
+RANGE = {"wavelength_min_m": 1e-3, "wavelength_max_m": 1.0}
+
+
+def test_track_figures_draw(tmp_path):
+    ds = track.track_dataset(np.linspace(10, 11, 11), CONFIG["track"], CONFIG["contact"],
+                             CONFIG["material"], [80.0, 160.0], np.geomspace(10, 1e4, 50))
+    filt = contact.contact_filter(dict(CONFIG["contact"], filter=dict(
+        CONFIG["contact"]["filter"], grid=101)), CONFIG["material"], RANGE)
+    rough = roughness.roughness_spectrum(dict(CONFIG["roughness"], **RANGE))
+    for name, fig in (("m", plots_track.plot_track_mobility(ds)),
+                      ("f", plots_track.plot_contact_filter(filt)),
+                      ("r", plots_track.plot_roughness(rough, filt))):
+        fig.savefig(tmp_path / f"{name}.png", dpi=50)
+        assert (tmp_path / f"{name}.png").stat().st_size > 1000
