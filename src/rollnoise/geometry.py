@@ -95,7 +95,10 @@ class Profile:
         the contact point. ``source`` (file name) prefixes error messages.
         """
         where = source or f"profile '{name}'"
-        pts = np.array(points, dtype=float)
+        try:
+            pts = np.array(points, dtype=float)
+        except (TypeError, ValueError):
+            pts = np.zeros(0)
         if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) < 3:
             raise GeometryError(f"{where}: vertices: need a list of at least 3 [r, z] pairs, "
                                 f"got shape {pts.shape}")
@@ -182,14 +185,10 @@ def _check_simple(pts: np.ndarray, where: str) -> None:
         raise GeometryError(f"{where}: vertices: the outline self-intersects: edges {i} and "
                             f"{(i + 1) % k} fold back onto each other at vertex {(i + 1) % k} "
                             f"{pts[(i + 1) % k].tolist()}")
-    if np.abs(_signed_area(pts)) <= tol * size:
-        raise GeometryError(f"{where}: vertices: the polygon has zero area")
     # every pair of non-adjacent edges: no common point (vectorised over pairs)
     i, j = np.triu_indices(k, 2)
     keep = ~((i == 0) & (j == k - 1))
     i, j = i[keep], j[keep]
-    if len(i) == 0:
-        return
     p1, p2, q1, q2 = a[i], b[i], a[j], b[j]
     eps = tol * size
     d1, d2 = _cross(q1, q2, p1), _cross(q1, q2, p2)
@@ -206,6 +205,8 @@ def _check_simple(pts: np.ndarray, where: str) -> None:
         raise GeometryError(f"{where}: vertices: the outline self-intersects: edge {i[m]} "
                             f"({p1[m].tolist()} -> {p2[m].tolist()}) meets edge {j[m]} "
                             f"({q1[m].tolist()} -> {q2[m].tolist()})")
+    if np.abs(_signed_area(pts)) <= tol * size:
+        raise GeometryError(f"{where}: vertices: the polygon has zero area")
 
 
 def point_edge_distance(pts: np.ndarray, point) -> tuple[np.ndarray, np.ndarray]:
