@@ -43,8 +43,9 @@ def plot_mesh(mesh: xr.Dataset) -> Figure:
     ax.autoscale_view()
     ax.set_xlabel("axial coordinate z (mm)")
     ax.set_ylabel("radius r (mm)")
-    ax.set_title(f"{mesh.attrs['name']}: {conn.shape[0]} {mesh.attrs['element_type']} "
-                 f"elements, {len(r)} nodes, edges <= {1e3 * float(mesh.attrs['max_size']):g} mm")
+    ax.set_title(f"{mesh.attrs['name']}\n{conn.shape[0]} {mesh.attrs['element_type']} "
+                 f"elements, {len(r)} nodes, edges <= {1e3 * float(mesh.attrs['max_size']):g} mm",
+                 fontsize="medium")
     ax.legend(loc="best", fontsize="small", ncols=2)
     return fig
 
