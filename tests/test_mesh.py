@@ -285,3 +285,27 @@ def test_gmsh_prints_nothing_and_is_finalized_on_error(capfd, monkeypatch):
     with pytest.raises(RuntimeError, match="injected"):
         build_mesh(square, 0.02)
     assert not gmsh.isInitialized()
+
+
+def test_plot_mesh_draws_elements_tags_and_points_in_mm(wheels):
+    from matplotlib.collections import LineCollection, PolyCollection
+
+    from rollnoise.plots import plot_mesh
+
+    _, mesh = wheels["straight_web"]
+    fig = plot_mesh(mesh)
+    (ax,) = fig.axes
+    polys = [c for c in ax.collections if isinstance(c, PolyCollection)
+             and not isinstance(c, LineCollection)]
+    lines = [c for c in ax.collections if isinstance(c, LineCollection)]
+    assert len(polys) == 1 and len(polys[0].get_paths()) == mesh.sizes["element"]
+    assert {c.get_label() for c in lines} == {EDGE_TAGS[i] for i in np.unique(mesh["edge_tag"])}
+    assert sum(len(c.get_segments()) for c in lines) == mesh.sizes["edge"]
+    assert ax.get_aspect() == 1.0
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    assert x0 <= 1e3 * mesh["z"].min() and x1 >= 1e3 * mesh["z"].max()       # z in mm
+    assert y0 <= 1e3 * mesh["r"].min() and y1 >= 1e3 * mesh["r"].max()       # r in mm
+    c = mesh.attrs["contact_node"]
+    marked = [ln.get_xydata()[0] for ln in ax.lines]
+    assert any(np.allclose(p, [1e3 * mesh["z"][c], 1e3 * mesh["r"][c]]) for p in marked)
