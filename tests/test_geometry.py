@@ -227,3 +227,14 @@ def test_yaml_files_state_model_assumptions():
     for wheel in ("straight_web", "curved_web", "wheelset"):
         text = (WHEELS / f"{wheel}.yaml").read_text()
         assert "MODEL ASSUMPTION" in text
+
+
+def test_self_intersection_found_in_a_large_polygon():
+    """1200 vertices: the pair check runs in several chunks and still finds one crossing."""
+    t = np.linspace(0, 2 * np.pi, 1200, endpoint=False)
+    ring = np.column_stack([0.5 + 0.2 * np.cos(t), 0.2 * np.sin(t)])
+    assert Profile.from_polygon(ring).signed_area() > 0
+    crossed = ring.copy()
+    crossed[[300, 900]] = crossed[[900, 300]]                    # swap two far vertices
+    with pytest.raises(GeometryError, match="self-intersects"):
+        Profile.from_polygon(crossed)

@@ -38,6 +38,7 @@ EDGE_TAGS = ("tread", "flange", "rim_face", "web_face", "hub", "bore", "axle", "
 KINDS = ("straight_web", "curved_web", "wheelset", "polygon")
 
 _REL_TOL = 1e-9  # geometric tolerance relative to the profile size (bounding-box diagonal)
+_PAIR_CHUNK = 1 << 18  # edge pairs per vectorised self-intersection block (bounded memory)
 
 
 class GeometryError(ValueError):
@@ -185,26 +186,28 @@ def _check_simple(pts: np.ndarray, where: str) -> None:
         raise GeometryError(f"{where}: vertices: the outline self-intersects: edges {i} and "
                             f"{(i + 1) % k} fold back onto each other at vertex {(i + 1) % k} "
                             f"{pts[(i + 1) % k].tolist()}")
-    # every pair of non-adjacent edges: no common point (vectorised over pairs)
-    i, j = np.triu_indices(k, 2)
-    keep = ~((i == 0) & (j == k - 1))
-    i, j = i[keep], j[keep]
-    p1, p2, q1, q2 = a[i], b[i], a[j], b[j]
+    # every pair of non-adjacent edges: no common point (vectorised over pairs, in chunks)
+    i_all, j_all = np.triu_indices(k, 2)
+    keep = ~((i_all == 0) & (j_all == k - 1))
+    i_all, j_all = i_all[keep], j_all[keep]
     eps = tol * size
-    d1, d2 = _cross(q1, q2, p1), _cross(q1, q2, p2)
-    d3, d4 = _cross(p1, p2, q1), _cross(p1, p2, q2)
-    proper = (((d1 > eps) & (d2 < -eps)) | ((d1 < -eps) & (d2 > eps))) & \
-             (((d3 > eps) & (d4 < -eps)) | ((d3 < -eps) & (d4 > eps)))
-    touch = ((np.abs(d1) <= eps) & _within_box(p1, q1, q2, tol)) | \
-            ((np.abs(d2) <= eps) & _within_box(p2, q1, q2, tol)) | \
-            ((np.abs(d3) <= eps) & _within_box(q1, p1, p2, tol)) | \
-            ((np.abs(d4) <= eps) & _within_box(q2, p1, p2, tol))
-    bad = proper | touch
-    if np.any(bad):
-        m = int(np.argmax(bad))
-        raise GeometryError(f"{where}: vertices: the outline self-intersects: edge {i[m]} "
-                            f"({p1[m].tolist()} -> {p2[m].tolist()}) meets edge {j[m]} "
-                            f"({q1[m].tolist()} -> {q2[m].tolist()})")
+    for start in range(0, len(i_all), _PAIR_CHUNK):
+        i, j = i_all[start:start + _PAIR_CHUNK], j_all[start:start + _PAIR_CHUNK]
+        p1, p2, q1, q2 = a[i], b[i], a[j], b[j]
+        d1, d2 = _cross(q1, q2, p1), _cross(q1, q2, p2)
+        d3, d4 = _cross(p1, p2, q1), _cross(p1, p2, q2)
+        proper = (((d1 > eps) & (d2 < -eps)) | ((d1 < -eps) & (d2 > eps))) & \
+                 (((d3 > eps) & (d4 < -eps)) | ((d3 < -eps) & (d4 > eps)))
+        touch = ((np.abs(d1) <= eps) & _within_box(p1, q1, q2, tol)) | \
+                ((np.abs(d2) <= eps) & _within_box(p2, q1, q2, tol)) | \
+                ((np.abs(d3) <= eps) & _within_box(q1, p1, p2, tol)) | \
+                ((np.abs(d4) <= eps) & _within_box(q2, p1, p2, tol))
+        bad = proper | touch
+        if np.any(bad):
+            m = int(np.argmax(bad))
+            raise GeometryError(f"{where}: vertices: the outline self-intersects: edge {i[m]} "
+                                f"({p1[m].tolist()} -> {p2[m].tolist()}) meets edge {j[m]} "
+                                f"({q1[m].tolist()} -> {q2[m].tolist()})")
     if np.abs(_signed_area(pts)) <= tol * size:
         raise GeometryError(f"{where}: vertices: the polygon has zero area")
 
