@@ -1,8 +1,10 @@
 """Quadratic 2-D meshes of a :class:`~rollnoise.geometry.Profile` with gmsh, as a Dataset.
 
 :func:`build_mesh` meshes the polygon with 8-node serendipity quadrilaterals (gmsh
-Frontal-Delaunay for quads + Blossom recombination, incomplete second order); if gmsh cannot
-make an all-quad mesh it falls back to 6-node triangles. Every edge is straight, so mid-side
+Frontal-Delaunay for quads + Blossom recombination on an even number of uniform boundary
+segments, incomplete second order); if gmsh cannot make an all-quad mesh it falls back to
+6-node triangles. ``max_size`` bounds every corner-to-corner element edge (gmsh's size is only a
+target, so it is shrunk until the bound holds). Every edge is straight, so mid-side
 nodes are placed at edge midpoints and the isoparametric map is exact: 2π∫ρ r dA of the FE mass
 matrix equals the polygon's exact value. The contact and web-centre points are mesh nodes.
 
@@ -42,12 +44,16 @@ _MAX_PASSES = 24
 
 
 def build_mesh(profile: Profile, max_size: float = 0.01) -> xr.Dataset:
-    """Mesh ``profile`` with second-order elements of target size ``max_size`` (m)."""
+    """Mesh ``profile`` with second-order elements whose edges are all <= ``max_size`` (m).
+
+    Raises :class:`~rollnoise.geometry.GeometryError` (a ``ValueError``) for a size that is not
+    positive, larger than the part, or so small that the mesh would exceed 2e6 elements.
+    """
     _check_size(profile, max_size)
     splits = _split_points(profile)
     import gmsh  # deferred: importing gmsh is slow and only meshing needs it
 
-    gmsh.initialize(interruptible=False)
+    gmsh.initialize(readConfigFiles=False, interruptible=False)  # no user gmshrc: reproducible
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.Verbosity", 0)
