@@ -15,6 +15,7 @@ include: "workflow/rules/matrices.smk"
 include: "workflow/rules/modes.smk"
 include: "workflow/rules/campbell.smk"
 include: "workflow/rules/mobility.smk"
+include: "workflow/rules/track.smk"
 
 
 rule all:

@@ -1,0 +1,17 @@
+# Stage: FE matrices of the axisymmetric model (paper Appendix A) for each wheel.
+
+
+rule matrices:
+    input:
+        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        code=code("fe"),
+    output:
+        f"{RESULTS}/{{wheel}}/matrices.nc",
+    params:
+        config_slice=cfg("material"),
+    log:
+        "logs/matrices/{wheel}.log",
+    # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
+    cache: True
+    script:
+        "../scripts/matrices.py"
