@@ -40,7 +40,8 @@ rule mobility:
 rule fig05_mobilities:
     input:
         mobility=f"{RESULTS}/straight_web/mobility/350.nc",
-        code=code("mobility"),
+        track=f"{RESULTS}/track.nc",
+        code=code("mobility", "plots_rotation"),
     output:
         f"{RESULTS}/figures/fig05_mobilities.png",
     params:

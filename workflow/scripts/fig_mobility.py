@@ -1,4 +1,4 @@
-"""Adapter of rule fig05_mobilities: mobility/350.nc -> fig05_mobilities.png."""
+"""Adapter of rule fig05_mobilities: mobility/350.nc + track.nc -> fig05_mobilities.png."""
 from pathlib import Path
 
 import numpy as np
@@ -8,6 +8,10 @@ from rollnoise import datasets, plots_rotation
 sm = snakemake  # noqa: F821
 freq = sm.params.frequency
 frequency = np.arange(freq["min_hz"], freq["max_hz"] + freq["step_hz"] / 2, freq["step_hz"])
-fig = plots_rotation.vertical_mobility(datasets.read(sm.input.mobility), frequency)
+track = datasets.read(sm.input.track)
+fig = plots_rotation.vertical_mobility(
+    datasets.read(sm.input.mobility), frequency,
+    track=track["vertical_plot"].rename(frequency_plot="frequency"),
+    contact=track["contact_vertical_plot"].rename(frequency_plot="frequency"))
 Path(sm.output[0]).parent.mkdir(parents=True, exist_ok=True)
 fig.savefig(sm.output[0], dpi=150)
