@@ -1,6 +1,6 @@
 """Rotation effects of the real FE model: a thin free ring (R = 0.5 m, 10 mm × 10 mm section).
 
-Skipped until the FE assembly and modal basis (branch fe) are available.
+Skipped if the FE assembly and modal basis are not importable.
 """
 
 import numpy as np
