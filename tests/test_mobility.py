@@ -202,3 +202,18 @@ def test_sample_chunking_and_per_harmonic_sum(ring):
 def test_unknown_model_error(ring):
     with pytest.raises(ValueError, match="unknown"):
         mb.wheel_mobility(ring, 100.0, models=["rotating"])
+
+
+def test_free_ring_rigid_modes_regularised():
+    """A free ring (no foundation) has rigid-body modes (n = 0 rotation, n = 1 translation,
+    f0 = 0, defective double poles); they get f0 = 0.01 Hz in the mobility, so the
+    pole–residue samples match the exact direct solve to ≈ (0.01 Hz / f)² ≤ 1e-6."""
+    modes = ring_modes(ring_parameters(foundation=0.0, coupling=0.0), n_max=3)
+    assert (modes["f0"].values < 1e-3).sum() >= 2
+    for speed in (0.0, 300.0):
+        mob = mb.wheel_mobility(modes, speed, damping=DAMPING)
+        y = mb.sample(mob, FREQ, rigid_body=False)
+        for model in mb.MODELS:
+            ref = _direct(modes, speed, model, FREQ)
+            err = np.abs(y.sel(model=model).values - ref) / np.abs(ref).max()
+            assert err.max() < 1e-5, (model, speed, err.max())

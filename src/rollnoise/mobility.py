@@ -40,6 +40,7 @@ below |n|Ω (the drive supplies power), the ±n sum is tested.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -90,11 +91,29 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     return 1j * values, right, left
 
 
+#: Rigid-body modes (f0 < 1 Hz, free wheelset) get this natural frequency in the mobility models
+#: so that no pole is defective (a free body's 1/(iω)² is a double pole). Relative error of the
+#: response ≈ (f_reg/f)²: 1e-6 at 10 Hz.
+RIGID_REGULARISATION_HZ = 0.01
+
+
+def regularise_rigid_modes(system: rotation.ModalSystem,
+                           frequency_hz: float = RIGID_REGULARISATION_HZ) -> rotation.ModalSystem:
+    """The system with modes of f0 < 1 Hz given f0 = ``frequency_hz`` (see above)."""
+    rigid = system.omega0 < rotation.RIGID_OMEGA
+    if not rigid.any():
+        return system
+    stiffness = system.stiffness.copy()
+    index = np.flatnonzero(rigid)
+    stiffness[index, index] = (2 * np.pi * frequency_hz) ** 2
+    return dataclasses.replace(system, stiffness=stiffness)
+
+
 def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
                        damping: Mapping[str, float] | None):
     """Poles, modal, force and contact residues of one model and signed harmonic."""
     frame, effects, moving = MODEL_SYSTEMS[model]
-    system = rotation.modal_system(modes, n, frame, effects, damping)
+    system = regularise_rigid_modes(rotation.modal_system(modes, n, frame, effects, damping))
     poles, right, left = pole_residue(system, 0.0 if frame == "lagrangian" else omega)
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
         poles = poles - 1j * n * omega
