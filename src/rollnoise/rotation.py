@@ -449,7 +449,12 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
                 pick = np.argmax(modal_assurance(left[:, None], vecs[0])[0])
                 return vals[0, pick].real
 
-            root = brentq(branch, grid[j - 1], grid[j], xtol=1e-10 * grid[j], rtol=1e-12)
+            lo, hi = branch(grid[j - 1]), branch(grid[j])
+            if lo > 0 >= hi:
+                root = brentq(branch, grid[j - 1], grid[j], xtol=1e-10 * grid[j], rtol=1e-12)
+            else:   # correlation picked another branch at an end: interpolate the tracked curve
+                f_lo, f_hi = freq[j - 1, k], freq[j, k]
+                root = grid[j - 1] + (grid[j] - grid[j - 1]) * f_lo / (f_lo - f_hi)
             result[i, k] = train_speed_kmh(root, r0)
     ds = xr.Dataset(coords={"n": harmonics, "mode": modes["mode"].values})
     ds["critical_speed_kmh"] = (("n", "mode"), result, {
