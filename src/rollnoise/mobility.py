@@ -35,7 +35,10 @@ real; hence Y_vl = Y_lv for every model, rotating or not. Rotation breaks recipr
 between a circumferential (tangential) direction and the meridian-plane ones: Y_θr = −Y_rθ ≠ 0.
 Passivity: for the non-rotating and Eulerian models Re Y_dd ≥ 0 per harmonic (the only
 dissipation is ω² q^H C̃ q); for the moving-load models per-harmonic terms may be negative
-below |n|Ω (the drive supplies power), the ±n sum is tested.
+below |n|Ω (the drive supplies power), the ±n sum is tested. Applied to the free ``wheelset``
+the moving-load models also shift its rigid-body double poles to ±|n|Ω (an artefact of
+eq. 29: a free body's translation does not depend on rotation); there Re Y < 0 occurs just
+below |n|Ω/2π (measured −3e-6 against |Y| = 0.08 m/(N s) at 500 km/h, 50.5 Hz).
 """
 
 from __future__ import annotations
