@@ -35,11 +35,15 @@ real; hence Y_vl = Y_lv for every model, rotating or not. Rotation breaks recipr
 between a circumferential (tangential) direction and the meridian-plane ones: Y_θr = −Y_rθ ≠ 0.
 Passivity: for the non-rotating and Eulerian models Re Y_dd ≥ 0 per harmonic (the only
 dissipation is ω² q^H C̃ q); for the moving-load models per-harmonic terms may be negative
-below |n|Ω (the drive supplies power), the ±n sum is tested.
+below |n|Ω (the drive supplies power), the ±n sum is tested. Applied to the free ``wheelset``
+the moving-load models also shift its rigid-body double poles to ±|n|Ω (an artefact of
+eq. 29: a free body's translation does not depend on rotation); there Re Y < 0 occurs just
+below |n|Ω/2π (measured −3e-6 against |Y| = 0.08 m/(N s) at 500 km/h, 50.5 Hz).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -90,11 +94,29 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     return 1j * values, right, left
 
 
+#: Rigid-body modes (f0 < 1 Hz, free wheelset) get this natural frequency in the mobility models
+#: so that no pole is defective (a free body's 1/(iω)² is a double pole). Relative error of the
+#: response ≈ (f_reg/f)²: 1e-6 at 10 Hz.
+RIGID_REGULARISATION_HZ = 0.01
+
+
+def regularise_rigid_modes(system: rotation.ModalSystem,
+                           frequency_hz: float = RIGID_REGULARISATION_HZ) -> rotation.ModalSystem:
+    """The system with modes of f0 < 1 Hz given f0 = ``frequency_hz`` (see above)."""
+    rigid = system.omega0 < rotation.RIGID_OMEGA
+    if not rigid.any():
+        return system
+    stiffness = system.stiffness.copy()
+    index = np.flatnonzero(rigid)
+    stiffness[index, index] = (2 * np.pi * frequency_hz) ** 2
+    return dataclasses.replace(system, stiffness=stiffness)
+
+
 def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
                        damping: Mapping[str, float] | None):
     """Poles, modal, force and contact residues of one model and signed harmonic."""
     frame, effects, moving = MODEL_SYSTEMS[model]
-    system = rotation.modal_system(modes, n, frame, effects, damping)
+    system = regularise_rigid_modes(rotation.modal_system(modes, n, frame, effects, damping))
     poles, right, left = pole_residue(system, 0.0 if frame == "lagrangian" else omega)
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
         poles = poles - 1j * n * omega
