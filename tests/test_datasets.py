@@ -54,3 +54,9 @@ def test_failed_write_leaves_no_file(tmp_path):
     with pytest.raises((TypeError, ValueError)):
         datasets.write(ds, tmp_path / "obj.nc")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_written_file_is_world_readable(tmp_path):
+    ds = _labelled(xr.Dataset({"a": ("x", np.arange(3.0))}))
+    path = datasets.write(ds, tmp_path / "perm.nc")
+    assert path.stat().st_mode & 0o044 == 0o044

@@ -134,11 +134,18 @@ def write(ds: xr.Dataset, path: str | os.PathLike, config_slice: Mapping | None 
     try:
         out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", auto_complex=True,
                       encoding=_encoding(out))
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600; results are for everyone
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def read(path: str | os.PathLike) -> xr.Dataset:
