@@ -10,7 +10,9 @@ and every modal matrix of −n is the complex conjugate of the stored +n one.
 
 from __future__ import annotations
 
+import multiprocessing
 import warnings
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import scipy.linalg as sla
@@ -90,6 +92,24 @@ def solve_harmonic(mats, n: int, k: int, wheel: str = "?"):
     return frequencies_hz(vals), T @ vecs
 
 
+def hermitian_projection(A, phi: np.ndarray) -> np.ndarray:
+    """φ_n^H A φ_n (mode, mode2) of the physical shapes φ_n = S φ̃, S = diag(1, i, 1) per node.
+
+    Real arithmetic: with φ̃ = a + t (t the u_θ rows, a the others), S φ̃ = a + i t and, for
+    A = A_re + i A_im, φ^H A φ = (a − i t)ᵀ A (a + i t), built from A a and A t.
+    """
+    theta = np.zeros(phi.shape[0], dtype=bool)
+    theta[1::3] = True
+    a = np.where(theta[:, None], 0.0, phi)
+    t = np.where(theta[:, None], phi, 0.0)
+    parts = [A] if not np.iscomplexobj(A.data) else [A.real, A.imag]
+    out = []
+    for part in parts:
+        Aa, At = part @ a, part @ t
+        out.append((a.T @ Aa + t.T @ At) + 1j * (a.T @ At - t.T @ Aa))
+    return out[0] if len(out) == 1 else out[0] + 1j * out[1]
+
+
 def surface_operator(mesh: xr.Dataset, tags, n_dof: int, order: int = 4):
     """Normal-displacement operator on tagged boundary edges: P (qp × dof), weights 2π r ds.
 
@@ -152,14 +172,52 @@ def nodal_circles(uz_path: np.ndarray, threshold: float = 0.1) -> np.ndarray:
     return counts
 
 
+#: Matrices dataset seen by the worker processes of :func:`_map_harmonics` (set before fork).
+_WORKER_MATS: xr.Dataset | None = None
+
+
+def _count_task(n: int, fmax: float, mats: xr.Dataset | None = None) -> int:
+    K, M, _ = reduced_system(_WORKER_MATS if mats is None else mats, n)
+    return count_below(K, M, fmax)
+
+
+def _solve_task(n: int, k: int, wheel: str, mats: xr.Dataset | None = None):
+    """solve_harmonic in a worker: (f, shapes, warning messages raised there)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        f, vecs = solve_harmonic(_WORKER_MATS if mats is None else mats, n, k, wheel)
+    return f, vecs, [str(w.message) for w in caught]
+
+
+def _map_harmonics(task, harmonics, mats: xr.Dataset, workers: int, *args) -> dict:
+    """{n: task(n, *args)} over the harmonics, in ``workers`` forked processes if > 1.
+
+    Each harmonic is independent (its own factorisation and eigensolve), so the parallel
+    results are those of the serial loop. Workers inherit ``mats`` by fork (no copy).
+    """
+    serial = workers <= 1 or len(harmonics) <= 1
+    if serial or "fork" not in multiprocessing.get_all_start_methods():
+        return {n: task(n, *args, mats) for n in harmonics}
+    global _WORKER_MATS
+    _WORKER_MATS = mats
+    try:
+        with ProcessPoolExecutor(min(workers, len(harmonics)),
+                                 mp_context=multiprocessing.get_context("fork")) as pool:
+            futures = {n: pool.submit(task, n, *args) for n in harmonics}
+            return {n: future.result() for n, future in futures.items()}
+    finally:
+        _WORKER_MATS = None
+
+
 def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
-                fmax: float = 15000.0) -> xr.Dataset:
+                fmax: float = 15000.0, workers: int = 1) -> xr.Dataset:
     """Non-rotating modes for each n ≥ 0 with their modal projections (modes contract).
 
     Every mode below ``fmax`` (Hz) of every n is found (counted exactly by Sylvester's inertia,
     :func:`count_below`); every n holds the same number of modes (the largest count), the
     extras above fmax flagged by ``below_fmax``. Warns (naming wheel
-    and n) when fewer modes converge than asked.
+    and n) when fewer modes converge than asked. ``workers`` > 1 solves the harmonics in that
+    many forked processes (same results).
     """
     harmonics = [int(n) for n in harmonics]
     if not harmonics or min(harmonics) < 0:
@@ -170,12 +228,14 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                          f"got {fmax}")
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
-    counts = {}
-    for n in harmonics:
-        K, M, _ = reduced_system(mats, n)
-        counts[n] = count_below(K, M, fmax)
+    counts = _map_harmonics(_count_task, harmonics, mats, workers, fmax)
     count = max(1, *counts.values())
-    solved = {n: solve_harmonic(mats, n, count, wheel) for n in harmonics}
+    solved = {}
+    for n, (f, vecs, messages) in _map_harmonics(_solve_task, harmonics, mats, workers,
+                                                 count, wheel).items():
+        for message in messages:
+            warnings.warn(message, stacklevel=2)
+        solved[n] = (f, vecs)
     for n, (f, _) in solved.items():
         if np.count_nonzero(f < fmax) < counts[n]:
             warnings.warn(f"{wheel}, n = {n}: {np.count_nonzero(f < fmax)} modes below fmax "
@@ -189,7 +249,6 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
     M = fe.matrix(mats, "M")
     G = fe.matrix(mats, "G")
     Bc = fe.matrix(mats, "B")
-    S = fe.tilde_transform(n_dof)
     has_kg = "Kg0" in mats
     Pr, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
     Pa, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
@@ -211,11 +270,10 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
         f, vecs = solved[n]
         phi = _mass_normalise(vecs[:, :count], M)
         out["f0"][i] = f[:count]
-        physical = S @ phi
-        gyro[i] = physical.conj().T @ (G @ physical)
-        cent[i] = physical.conj().T @ (Bc @ physical)
+        gyro[i] = hermitian_projection(G, phi)
+        cent[i] = hermitian_projection(Bc, phi)
         if has_kg:
-            geom[i] = physical.conj().T @ (fe.geometric_stiffness(mats, n=n) @ physical)
+            geom[i] = hermitian_projection(fe.geometric_stiffness(mats, n=n), phi)
         for gram, P, w, area in ((gram_r, Pr, wr, S_radial), (gram_a, Pa, wa, S_axial)):
             un = P @ phi
             gram[i] = (un.T * w) @ un / area if area > 0 else 0.0

@@ -12,6 +12,7 @@ rule modes:
         config_slice=cfg("harmonics", "modes"),
     log:
         "logs/modes/{wheel}.log",
+    threads: 2  # harmonics are solved in parallel processes (modes.modal_basis workers)
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
     script:

@@ -12,7 +12,7 @@ mesh = datasets.read(snakemake.input.mesh)
 mats = datasets.read(snakemake.input.matrices)
 params = snakemake.params.config_slice
 basis = modes.modal_basis(mesh, mats, harmonics=range(params["harmonics"]["max"] + 1),
-                          fmax=params["modes"]["fmax_hz"])
+                          fmax=params["modes"]["fmax_hz"], workers=snakemake.threads)
 datasets.write(basis, snakemake.output[0], params,
                [snakemake.input.mesh, snakemake.input.matrices])
 logging.info("%s: %d harmonics x %d modes, %.2f s", mesh.attrs.get("name"), basis.sizes["n"],
