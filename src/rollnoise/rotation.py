@@ -30,8 +30,9 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 import xarray as xr
-from scipy.optimize import brentq, linear_sum_assignment
+from scipy.optimize import linear_sum_assignment
 
 EFFECTS = ("gyroscopic", "centrifugal", "stress_stiffening")
 FRAMES = ("lagrangian", "eulerian")
@@ -269,6 +270,80 @@ def state_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.ndarray]:
     return values.astype(complex), vectors.astype(complex)
 
 
+def _real_part(matrix: np.ndarray) -> np.ndarray | None:
+    """The real part of a matrix whose imaginary part is at rounding level, else None."""
+    matrix = np.asarray(matrix)
+    if np.iscomplexobj(matrix):
+        if np.abs(matrix.imag).max(initial=0.0) > 1e-13 * np.abs(matrix).max(initial=1.0):
+            return None
+        return matrix.real
+    return matrix
+
+
+def symmetric_state_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.ndarray] | None:
+    """Undamped Lagrangian free response via a real symmetric eigenproblem, or None.
+
+    In the tilde form G̃ = iR with R real symmetric, so eq. (26) without damping is the
+    quadratic eigenproblem (−ω² I − 2ΩωR + K_d) q = 0 with real symmetric K_d. Where K_d is
+    positive definite, K_d = LLᵀ (Cholesky), its 2m roots are the eigenvalues of the real
+    symmetric matrix [[0, Lᵀ], [L, −2ΩR]] with eigenvectors (Lᵀq/ω, q): check
+    Lᵀq = ω y₁ and L y₁ − 2ΩRq = ωq give K_d q − 2ΩωRq − ω²q = 0. This is ~7× cheaper than
+    the general eigenproblem of :func:`state_matrix`, and stable roots are real by
+    construction. Returns (ω (speed, 2m), q (speed, m, 2m)); None when the system is damped,
+    not in the Lagrangian frame, not real in the tilde form or K_d is not positive definite at
+    every Ω (spin softening of rigid-body modes, instability), where :func:`state_eigen` applies.
+    """
+    if system.frame != "lagrangian" or np.any(system.damping):
+        return None
+    if not np.allclose(system.mass, np.eye(len(system.mass))):
+        return None
+    gyro = _real_part(1j * system.gyroscopic)          # −R
+    k_d = _real_part(system.stiffness_matrix(omega))
+    if gyro is None or k_d is None:
+        return None
+    try:
+        lower = np.linalg.cholesky(k_d)
+    except np.linalg.LinAlgError:
+        return None
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    size = len(system.omega0)
+    h = np.zeros((len(omega), 2 * size, 2 * size))
+    h[:, :size, size:] = np.swapaxes(lower, 1, 2)
+    h[:, size:, :size] = lower
+    h[:, size:, size:] = 2 * omega[:, None, None] * gyro[None]
+    values, vectors = np.linalg.eigh(h)
+    return values.astype(complex), vectors[:, size:, :].astype(complex)
+
+
+def lagrangian_modal_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.ndarray]:
+    """Lagrangian ω_k (speed, 2m) and modal eigenvectors q (speed, m, 2m) of eq. (26).
+
+    :func:`symmetric_state_eigen` where it applies, else :func:`state_eigen`.
+    """
+    fast = symmetric_state_eigen(system, omega)
+    if fast is not None:
+        return fast
+    values, vectors = state_eigen(system, omega)
+    size = len(system.omega0)
+    return values, vectors[:, :size, :] / state_scale(system.omega0)[None, :, None]
+
+
+def frame_states(values: np.ndarray, q: np.ndarray, omega0: np.ndarray, n: int, omega,
+                 frame: str) -> tuple[np.ndarray, np.ndarray]:
+    """Frequencies and unit scaled states (S q, ω q) in ``frame`` from Lagrangian eigenpairs.
+
+    The Eulerian equations (eq. 21) are the Lagrangian ones (eq. 14) with ω_L = ω_E + nΩ
+    (substitute and expand: the frame terms cancel), so both frames have the same modal
+    eigenvectors q and ω_E = ω_L − nΩ; only the state (S q, ω q) differs.
+    """
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    if check_frame(frame) == "eulerian":
+        values = values - n * omega[:, None]
+    states = np.concatenate([state_scale(omega0)[None, :, None] * q, values[:, None, :] * q],
+                            axis=1)
+    return values, states / np.linalg.norm(states, axis=1, keepdims=True)
+
+
 def reference_states(omega0: np.ndarray) -> np.ndarray:
     """Scaled states of the non-rotating modes, columns: m forward-time (+ω0) then m (−ω0).
 
@@ -320,33 +395,39 @@ def _tracking_grid(omega: np.ndarray, max_step: float) -> tuple[np.ndarray, np.n
     return grid, np.searchsorted(grid, np.abs(omega))
 
 
-def harmonic_branches(modes: xr.Dataset, n_abs: int, omega, frame: str, effects,
-                      max_step: float) -> dict[int, dict[str, np.ndarray]]:
-    """Tracked free-response branches of harmonics +|n| and −|n| from one stacked eig.
+def harmonic_branches(modes: xr.Dataset, n_abs: int, omega, frame, effects,
+                      max_step: float) -> dict:
+    """Tracked free-response branches of harmonics +|n| and −|n| from one stacked eigensolve.
 
     The +|n| problem yields 2m eigenvalues; the m continuing +ω0 are the +|n| waves, the m
     continuing −ω0 are the complex conjugates of the −|n| waves (matrices of −n are conj of +n),
-    so f_{−|n|} = −ω/2π of those. Returns {n: {omega (mode, speed), mac (mode, speed)}}.
+    so f_{−|n|} = −ω/2π of those. Returns {n: {omega (mode, speed), mac (mode, speed)}}; with a
+    tuple of frames, {frame: that dict} (one eigensolve serves every frame, see
+    :func:`frame_states`; each frame is tracked with its own states).
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     if np.any(omega < 0):
         raise ValueError("omega: angular velocities must be ≥ 0 (the sign is in the harmonic n)")
-    system = modal_system(modes, n_abs, frame, effects)
+    frames = (frame,) if isinstance(frame, str) else tuple(frame)
+    system = modal_system(modes, n_abs, "lagrangian", effects)
     grid, index = _tracking_grid(omega, max_step)
-    values, vectors = state_eigen(system, grid)
+    lag_values, q_all = lagrangian_modal_eigen(system, grid)
     reference = reference_states(system.omega0)
-    order = track_branches(vectors, reference)[index]
-    picked = np.take_along_axis(values[index], order, axis=1)                   # (speed, 2m)
-    vecs = np.take_along_axis(vectors[index], order[:, None, :], axis=2)         # (s, 2m, 2m)
     size = len(system.omega0)
-    q = vecs[:, :size, :] / state_scale(system.omega0)[None, :, None]
-    mac = np.abs(q) ** 2 / np.sum(np.abs(q) ** 2, axis=1, keepdims=True)
-    diag = np.concatenate([mac[:, np.arange(size), np.arange(size)],
-                           mac[:, np.arange(size), size + np.arange(size)]], axis=1)
-    out = {n_abs: {"omega": picked[:, :size].T, "mac": diag[:, :size].T}}
-    if n_abs != 0:
-        out[-n_abs] = {"omega": -np.conj(picked[:, size:].T), "mac": diag[:, size:].T}
-    return out
+    result = {}
+    for name in frames:
+        values, vectors = frame_states(lag_values, q_all, system.omega0, n_abs, grid, name)
+        order = track_branches(vectors, reference)[index]
+        picked = np.take_along_axis(values[index], order, axis=1)               # (speed, 2m)
+        q = np.take_along_axis(q_all[index], order[:, None, :], axis=2)         # (s, m, 2m)
+        mac = np.abs(q) ** 2 / np.sum(np.abs(q) ** 2, axis=1, keepdims=True)
+        diag = np.concatenate([mac[:, np.arange(size), np.arange(size)],
+                               mac[:, np.arange(size), size + np.arange(size)]], axis=1)
+        out = {n_abs: {"omega": picked[:, :size].T, "mac": diag[:, :size].T}}
+        if n_abs != 0:
+            out[-n_abs] = {"omega": -np.conj(picked[:, size:].T), "mac": diag[:, size:].T}
+        result[name] = out
+    return result[frame] if isinstance(frame, str) else result
 
 
 def natural_frequencies(modes: xr.Dataset, speeds_kmh: Sequence[float] | None = None,
@@ -376,9 +457,24 @@ def natural_frequencies(modes: xr.Dataset, speeds_kmh: Sequence[float] | None = 
     if harmonics is None:
         harmonics = sorted({s * v for v in stored for s in (1, -1)})
     harmonics = [int(v) for v in harmonics]
-    branches: dict[int, dict[str, np.ndarray]] = {}
+    return _frequency_datasets(modes, omega, (frame,), effects, harmonics, max_step)[frame]
+
+
+def _frequency_datasets(modes: xr.Dataset, omega: np.ndarray, frames: Sequence[str],
+                        effects: frozenset[str], harmonics: list[int],
+                        max_step: float) -> dict[str, xr.Dataset]:
+    """natural_frequencies for several frames from one eigensolve per |n|: {frame: Dataset}."""
+    per_frame: dict[str, dict[int, dict[str, np.ndarray]]] = {f: {} for f in frames}
     for n_abs in sorted({abs(v) for v in harmonics}):
-        branches.update(harmonic_branches(modes, n_abs, omega, frame, effects, max_step))
+        for name, part in harmonic_branches(modes, n_abs, omega, tuple(frames), effects,
+                                            max_step).items():
+            per_frame[name].update(part)
+    return {frame: _frequency_dataset(modes, omega, frame, effects, harmonics, branches)
+            for frame, branches in per_frame.items()}
+
+
+def _frequency_dataset(modes, omega, frame, effects, harmonics, branches) -> xr.Dataset:
+    r0 = float(modes.attrs["r0"])
     w = np.stack([branches[n]["omega"] for n in harmonics])
     mac = np.stack([branches[n]["mac"] for n in harmonics])
     coords = {"n": harmonics, "mode": modes["mode"].values,
@@ -409,17 +505,46 @@ def natural_frequencies(modes: xr.Dataset, speeds_kmh: Sequence[float] | None = 
 # --------------------------------------------------------------------------------------------
 # Critical speed
 # --------------------------------------------------------------------------------------------
+def critical_angular_speeds(system: ModalSystem) -> tuple[np.ndarray, np.ndarray]:
+    """All Ω > 0 at which the undamped Eulerian system of harmonic n has a zero frequency.
+
+    At ω = 0 the Eulerian equation of motion (eq. 24 with eq. 21) reduces to
+    (K̃_n + Ω² K̃_g − Ω² B̃_n) q = 0, the generalized eigenproblem K̃_n q = Ω² (B̃_n − K̃_g) q
+    in Ω² (real symmetric matrices in the tilde form). Solved by QZ on the pencil scaled by
+    S = diag(max(ω0, 2π·1 Hz)) (rigid-body modes make K̃_n nearly singular). Returns the real
+    positive roots Ω (sorted) and their null vectors q (mode, root).
+    """
+    if system.frame != "eulerian":
+        raise ValueError("critical_angular_speeds: needs the eulerian modal system")
+    scale = state_scale(system.omega0)
+    outer = scale[:, None] * scale[None, :]
+    stiffness = system.stiffness / outer
+    load = (system.centrifugal - system.geometric_stiffness) / outer
+    alpha_beta, vectors = scipy.linalg.eig(stiffness, load, homogeneous_eigvals=True)
+    alpha, beta = alpha_beta
+    with np.errstate(divide="ignore", invalid="ignore"):
+        omega_sq = alpha / beta
+    keep = (np.isfinite(omega_sq) & (omega_sq.real > 0)
+            & (np.abs(omega_sq.imag) <= 1e-9 * np.abs(omega_sq)))
+    roots = np.sqrt(omega_sq[keep].real)
+    order = np.argsort(roots)
+    return roots[order], (vectors[:, keep] / scale[:, None])[:, order]
+
+
 def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "centrifugal"),
                     harmonics: Sequence[int] | None = None, max_speed_kmh: float = 4000.0,
                     step_kmh: float = 10.0, rigid_below_hz: float = 1.0) -> xr.Dataset:
     """Train speeds at which backward waves (n > 0) reach zero frequency in the inertial frame.
 
-    For each n > 0 and elastic mode (f0 ≥ ``rigid_below_hz``) the Eulerian branch continuing the
-    mode (eq. 21, tracked by eigenvector correlation on a grid of ``step_kmh``) is bracketed at
-    its first sign change and the root refined with Brent's method on the eigenproblem, the
-    branch at each trial Ω chosen by correlation with the bracketing eigenvector. Above the
-    critical speed the wave runs forward in the inertial frame (paper §4.1.3). NaN where no
-    crossing occurs below ``max_speed_kmh``.
+    The candidate speeds are found directly, all at once, as the roots of the ω = 0 eigenproblem
+    (:func:`critical_angular_speeds`). Each is assigned to the elastic mode (f0 ≥
+    ``rigid_below_hz``) whose Eulerian branch (eq. 21, tracked by eigenvector correlation from
+    Ω = 0 on a grid of ``step_kmh``) first changes sign in the grid interval that holds the root;
+    if the interval holds several roots, the one whose null vector correlates best with the
+    branch's modal vector at the interval ends. The grid ends at the largest root below
+    ``max_speed_kmh`` (no branch can cross zero elsewhere). Above the critical speed the wave
+    runs forward in the inertial frame (paper §4.1.3). NaN where no crossing occurs below
+    ``max_speed_kmh``.
     """
     effects = check_effects(effects)
     r0 = float(modes.attrs["r0"])
@@ -427,12 +552,20 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
     harmonics = [int(v) for v in (harmonics or stored)]
     if any(v <= 0 for v in harmonics):
         raise ValueError("critical_speeds: harmonics must be > 0 (backward waves)")
-    grid = angular_speed(np.arange(0.0, max_speed_kmh + step_kmh / 2, step_kmh), r0)
+    full_grid = angular_speed(np.arange(0.0, max_speed_kmh + step_kmh / 2, step_kmh), r0)
+    max_omega = float(angular_speed(max_speed_kmh, r0))
     result = np.full((len(harmonics), modes.sizes["mode"]), np.nan)
     for i, n in enumerate(harmonics):
         system = modal_system(modes, n, "eulerian", effects)
+        roots, null = critical_angular_speeds(system)
+        roots_in, null = roots[roots <= max_omega], null[:, roots <= max_omega]
+        if roots_in.size == 0:
+            continue
+        grid = full_grid[:min(int(np.searchsorted(full_grid, roots_in[-1])) + 1, full_grid.size)]
         size = len(system.omega0)
-        values, vectors = state_eigen(system, grid)
+        lagrangian = modal_system(modes, n, "lagrangian", effects)
+        values, q_all = lagrangian_modal_eigen(lagrangian, grid)
+        values, vectors = frame_states(values, q_all, system.omega0, n, grid, "eulerian")
         order = track_branches(vectors, reference_states(system.omega0))[:, :size]
         freq = np.take_along_axis(values, order, axis=1).real                 # (grid, mode)
         for k in range(size):
@@ -442,19 +575,16 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
             if below.size == 0:
                 continue
             j = below[0]
-            left = vectors[j - 1][:, order[j - 1, k]]
-
-            def branch(om, left=left, system=system):
-                vals, vecs = state_eigen(system, om)
-                pick = np.argmax(modal_assurance(left[:, None], vecs[0])[0])
-                return vals[0, pick].real
-
-            lo, hi = branch(grid[j - 1]), branch(grid[j])
-            if lo > 0 >= hi:
-                root = brentq(branch, grid[j - 1], grid[j], xtol=1e-10 * grid[j], rtol=1e-12)
-            else:   # correlation picked another branch at an end: interpolate the tracked curve
+            lo, hi = grid[j - 1], grid[j]
+            inside = np.flatnonzero((roots_in >= lo * (1 - 1e-9)) & (roots_in <= hi * (1 + 1e-9)))
+            if inside.size:
+                ends = np.stack([q_all[j - 1][:, order[j - 1, k]], q_all[j][:, order[j, k]]],
+                                axis=1)
+                score = modal_assurance(ends, null[:, inside]).sum(axis=0)
+                root = roots_in[inside[np.argmax(score)]]
+            else:   # no root in the interval (tracking swapped branches): interpolate
                 f_lo, f_hi = freq[j - 1, k], freq[j, k]
-                root = grid[j - 1] + (grid[j] - grid[j - 1]) * f_lo / (f_lo - f_hi)
+                root = lo + (hi - lo) * f_lo / (f_lo - f_hi)
             result[i, k] = train_speed_kmh(root, r0)
     ds = xr.Dataset(coords={"n": harmonics, "mode": modes["mode"].values})
     ds["critical_speed_kmh"] = (("n", "mode"), result, {
@@ -484,8 +614,15 @@ def campbell(modes: xr.Dataset, speeds_kmh: Sequence[float],
     if critical_case not in cases:
         raise ValueError(f"campbell: critical_case '{critical_case}' is not one of the cases "
                          f"{', '.join(cases)}")
-    parts = [[natural_frequencies(modes, speeds_kmh=speeds_kmh, frame=frame, effects=effects)
-              for frame in frames] for effects in cases.values()]
+    omega = angular_speed(speeds_kmh, float(modes.attrs["r0"]))
+    harmonics = sorted({s * int(v) for v in modes["n"].values for s in (1, -1)})
+    for frame in frames:
+        check_frame(frame)
+    parts = []
+    for effects in cases.values():
+        by_frame = _frequency_datasets(modes, omega, tuple(frames), check_effects(effects),
+                                       harmonics, 2 * np.pi)
+        parts.append([by_frame[frame] for frame in frames])
     first = parts[0][0]
     ds = xr.Dataset(coords={"case": list(cases), "frame": list(frames), "n": first["n"].values,
                             "mode": first["mode"].values,
