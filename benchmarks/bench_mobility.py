@@ -4,6 +4,11 @@ Uses results/straight_web/modes.nc if it exists, otherwise a synthetic wheel-lik
 (40 modes per n, |n| ≤ 10). Samples one model (eulerian, 350 km/h) from 10 Hz to 10 kHz at
 0.1 Hz. The direct solve is timed on a subset of frequencies and scaled per frequency (same
 run); accuracy is compared on that subset. Prints 'speed-up: N'.
+
+Also the achieved floating-point rate of the sampling kernel (per frequency chunk: the Cauchy
+matrix 1/(iω − λ_k), (chunk × poles), times the residues (poles × 4)) as a fraction of numpy
+`@` on complex matrices of the same shapes, and of a square complex matmul (machine peak
+proxy). The response module is not on main yet; this is the kernel it will share.
 """
 import os
 import sys
@@ -65,7 +70,40 @@ def main():
           f"{t_sample:.3f} s; direct eq. (27) {t_direct:.2f} s (from {len(subset)} frequencies)")
     print(f"accuracy: max relative difference {err:.2e}")
     print(f"speed-up: {t_direct / (t_build + t_sample):.1f}")
+    flop_rates(mob, freq, t_sample)
     return 0 if err < 1e-8 else 1
+
+
+def best_time(function, repeat=5):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def flop_rates(mob, freq, t_sample, chunk=32):
+    """Kernel flop rate vs numpy @ on the same shapes and on a square complex matmul."""
+    poles = mob["poles"].values.reshape(-1)
+    n_pole, n_out = poles.size, 4
+    # 8 flops per complex multiply-add (matmul), 8 per Cauchy entry (subtract + reciprocal)
+    flops = 8.0 * freq.size * n_pole * n_out + 8.0 * freq.size * n_pole
+    rng = np.random.default_rng(0)
+    a = rng.standard_normal((chunk, n_pole)) + 1j * rng.standard_normal((chunk, n_pole))
+    b = rng.standard_normal((n_pole, n_out)) + 1j * rng.standard_normal((n_pole, n_out))
+    n_chunks = int(np.ceil(freq.size / chunk))
+    t_mm = best_time(lambda: [a @ b for _ in range(n_chunks)])
+    mm_rate = 8.0 * n_chunks * chunk * n_pole * n_out / t_mm
+    t_sample = best_time(lambda: mobility.sample(mob, freq, rigid_body=False), repeat=3)
+    rate = flops / t_sample
+    big = rng.standard_normal((1024, 1024)) + 1j * rng.standard_normal((1024, 1024))
+    peak = 8.0 * 1024**3 / best_time(lambda: big @ big, repeat=3)
+    print(f"kernel: ({chunk} x {n_pole}) Cauchy matrix @ ({n_pole} x {n_out}) residues, "
+          f"{freq.size} frequencies")
+    print(f"  achieved {rate / 1e9:.2f} GFlop/s; numpy @ on the same shapes "
+          f"{mm_rate / 1e9:.2f} GFlop/s; square 1024 complex @ {peak / 1e9:.2f} GFlop/s")
+    print(f"  fraction of same-shape @: {rate / mm_rate:.2f}; of square @: {rate / peak:.3f}")
 
 
 if __name__ == "__main__":

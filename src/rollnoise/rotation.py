@@ -289,7 +289,9 @@ def symmetric_state_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.nd
     symmetric matrix [[0, Lᵀ], [L, −2ΩR]] with eigenvectors (Lᵀq/ω, q): check
     Lᵀq = ω y₁ and L y₁ − 2ΩRq = ωq give K_d q − 2ΩωRq − ω²q = 0. This is ~7× cheaper than
     the general eigenproblem of :func:`state_matrix`, and stable roots are real by
-    construction. Returns (ω (speed, 2m), q (speed, m, 2m)); None when the system is damped,
+    construction. Returns (ω (speed, 2m), complex dtype; q (speed, m, 2m), real: the tilde
+    eigenvectors of an undamped system are real, so tracking runs in real arithmetic); None
+    when the system is damped,
     not in the Lagrangian frame, not real in the tilde form or K_d is not positive definite at
     every Ω (spin softening of rigid-body modes, instability), where :func:`state_eigen` applies.
     """
@@ -312,7 +314,7 @@ def symmetric_state_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.nd
     h[:, size:, :size] = lower
     h[:, size:, size:] = 2 * omega[:, None, None] * gyro[None]
     values, vectors = np.linalg.eigh(h)
-    return values.astype(complex), vectors[:, size:, :].astype(complex)
+    return values.astype(complex), vectors[:, size:, :]
 
 
 def lagrangian_modal_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.ndarray]:
@@ -339,7 +341,8 @@ def frame_states(values: np.ndarray, q: np.ndarray, omega0: np.ndarray, n: int, 
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     if check_frame(frame) == "eulerian":
         values = values - n * omega[:, None]
-    states = np.concatenate([state_scale(omega0)[None, :, None] * q, values[:, None, :] * q],
+    w = values.real if np.isrealobj(q) and not np.any(values.imag) else values
+    states = np.concatenate([state_scale(omega0)[None, :, None] * q, w[:, None, :] * q],
                             axis=1)
     return values, states / np.linalg.norm(states, axis=1, keepdims=True)
 
