@@ -1,0 +1,609 @@
+"""Axi-harmonic boundary-element radiation of an axisymmetric body (the wheel), per harmonic n.
+
+Formulation (``shared/BEM.md``; Juhl 1993). Time factor e^{+iωt}, k = ω/c0, G = e^{−ikR}/(4πR),
+normal n out of the body into the air. On the generator curve Γ in the (r, z) half-plane the
+harmonic-n pressure p_n and normal velocity v_n (field ∝ e^{inθ}) satisfy, for a collocation
+ring x (BEM.md eq. 1),
+
+    C(x) p_n(x) − ∫_Γ H_n(x; y) p_n(y) r′ ds′ = −∫_Γ G_n(x; y) q_n(y) r′ ds′,   q_n = −ikρ0c0 v_n,
+
+with the ring kernels G_n = ∫₀^{2π} e^{−ikR} cos nφ /(4πR) dφ and H_n = ∂G_n/∂n′. C(x) comes
+from the static identity C = 1 + ∫ H_0^s r′ds′ with the same quadrature (0.5 on smooth parts,
+other values at corners, 0 inside the body). Irregular frequencies are removed by CHIEF rows
+(C = 0 at interior rings) and a least-squares (QR) solve. The power comes from the far field,
+
+    F_n(ϑ) = ½ ∫_Γ [p_n ∂E/∂n′ − E q_n] r′ ds′,  E = iⁿ J_n(kr′ sinϑ) e^{ikz′cosϑ},
+    W = (π/ρ0c0) ∫₀^π |F_n|² sinϑ dϑ                                 (BEM.md §e),
+
+which is positive by construction and free of the cancellation of the surface route at σ ≪ 1.
+
+Discretisation: quadratic 3-node isoparametric line elements (local nodes start, middle, end at
+ξ = −1, 0, 1), collocation at the nodes, pressure nodal (continuous), normal velocity element-wise
+(``(element, 3)``, discontinuous at corners). Kernels for all n at once: one Gauss–Legendre rule in
+φ ∈ [0, π] for the full integrand as a matrix product, plus the n-independent closed-form static
+n = 0 correction (elliptic integrals), so the quadrature only sees bounded residuals. The
+logarithmic singularity along Γ and near-singular element pairs (distance < ``near_factor``
+element lengths, e.g. the opposite faces of a thin web) use a split at the nearest point with the
+cubic map ξ = ξ* + (±1 − ξ*)u³. Nodes on the axis r = 0 need no special treatment: for n ≥ 1 every
+kernel vanishes there, the row reduces to C p = 0, and v_n must be 0 there.
+
+The loop over frequencies is a Python loop (each frequency is one dense BEM problem); everything
+inside it is vectorised over collocation rows, elements and quadrature points in bounded chunks.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+import scipy.special
+import xarray as xr
+
+AIR_DENSITY = 1.2
+SOUND_SPEED = 343.0
+_CHUNK = 2_000_000  # complex numbers per (points × φ) work array
+
+
+# ----------------------------------------------------------------------------- elements
+@dataclass(frozen=True)
+class Boundary:
+    """Quadratic line elements on the generator curve Γ in the (r, z) half-plane.
+
+    ``elements`` (element, 3) holds node indices (start, middle, end) traversed counter-clockwise
+    in (r, z), so that the outward normal is (dz/ds, −dr/ds). ``tag`` (element,) holds a surface
+    code (meaning given by the producer, e.g. the mesh ``edge_tag`` flags).
+    """
+
+    r: np.ndarray
+    z: np.ndarray
+    elements: np.ndarray
+    tag: np.ndarray
+
+    def __post_init__(self):
+        if np.any(self.r < -1e-12):
+            raise ValueError("Boundary: node radii must be >= 0 (generator curve in r >= 0)")
+        if self.elements.ndim != 2 or self.elements.shape[1] != 3:
+            raise ValueError("Boundary: elements must have shape (element, 3)")
+
+    @property
+    def n_nodes(self) -> int:
+        return self.r.size
+
+    @property
+    def n_elements(self) -> int:
+        return self.elements.shape[0]
+
+    def coordinates(self) -> np.ndarray:
+        """Element node coordinates, shape (element, 3, 2) with last axis (r, z)."""
+        return np.stack([self.r[self.elements], self.z[self.elements]], axis=-1)
+
+
+def shape_functions(xi):
+    """Quadratic shape functions N_a(ξ) and dN_a/dξ for local nodes ξ = −1, 0, 1 (…, 3)."""
+    xi = np.asarray(xi, dtype=float)
+    N = np.stack([0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)], axis=-1)
+    dN = np.stack([xi - 0.5, -2.0 * xi, xi + 0.5], axis=-1)
+    return N, dN
+
+
+def element_points(X, xi):
+    """Points on elements: X (E, 3, 2) node coordinates, ξ (E, Q) or (Q,).
+
+    Returns r, z, jacobian |dy/dξ|, normal_r, normal_z and the shape functions N (E, Q, 3).
+    The normal (dz/ds, −dr/ds) points out of the body for counter-clockwise traversal.
+    """
+    xi = np.broadcast_to(xi, (X.shape[0], np.shape(xi)[-1]))
+    N, dN = shape_functions(xi)
+    y = np.einsum("eqa,eac->eqc", N, X)
+    dy = np.einsum("eqa,eac->eqc", dN, X)
+    jac = np.hypot(dy[..., 0], dy[..., 1])
+    return y[..., 0], y[..., 1], jac, dy[..., 1] / jac, -dy[..., 0] / jac, N
+
+
+@functools.lru_cache(maxsize=64)
+def gauss_legendre(n: int):
+    """Gauss–Legendre nodes and weights on [−1, 1] (cached; read-only arrays)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    x.flags.writeable = w.flags.writeable = False
+    return x, w
+
+
+def _gauss01(n):
+    x, w = gauss_legendre(n)
+    return 0.5 * (x + 1.0), 0.5 * w
+
+
+def element_lengths(boundary: Boundary, n_gauss: int = 6) -> np.ndarray:
+    """Arc length of every element (m)."""
+    x, w = gauss_legendre(n_gauss)
+    _, _, jac, _, _, _ = element_points(boundary.coordinates(), x)
+    return jac @ w
+
+
+# ----------------------------------------------------------------------------- kernels
+def static_ring_kernels(r, z, rs, zs, nrs, nzs):
+    """Closed-form static (k = 0) n = 0 ring kernels G_0^s, H_0^s (BEM.md §b).
+
+    G_0^s = K(m)/(πR*),  H_0^s = −[E(m)(n′·Δ)/ρ² + n_r′(K(m) − E(m))/(2r′)]/(πR*), with
+    R*² = (r+r′)² + (z−z′)², ρ² = (r−r′)² + (z−z′)², m₁ = 1 − m = ρ²/R*² computed from ρ²
+    directly (``ellipkm1``), Δ = (r′ − r, z′ − z). Requires r′ > 0 and ρ > 0.
+    """
+    dz2 = (z - zs) ** 2
+    rho2 = (r - rs) ** 2 + dz2
+    rstar2 = (r + rs) ** 2 + dz2
+    rstar = np.sqrt(rstar2)
+    m1 = rho2 / rstar2
+    K = scipy.special.ellipkm1(m1)
+    E = scipy.special.ellipe(np.clip(1.0 - m1, 0.0, 1.0))
+    g0 = K / (np.pi * rstar)
+    ndelta = nrs * (rs - r) + nzs * (zs - z)
+    h0 = -(E * ndelta / rho2 + nrs * (K - E) / (2.0 * rs)) / (np.pi * rstar)
+    return g0, h0
+
+
+def phi_points(k: float, extent: float, n_max: int) -> int:
+    """Gauss–Legendre points in φ ∈ [0, π] for the ring kernels (BEM.md §b prototype rule)."""
+    return int(24 + np.ceil(1.2 * k * extent) + 2 * n_max)
+
+
+def ring_kernels(r, z, rs, zs, nrs, nzs, k: float, n_max: int, n_phi: int):
+    """Ring kernels G_n, H_n for n = 0..n_max at point pairs (x = (r, z), y = (rs, zs)).
+
+    One GL rule in φ ∈ [0, π] for the full integrand, all n by one matrix product, plus the
+    n-independent static correction G_0^s − GL[1/(4πR)] (and likewise for H), BEM.md §b:
+    G_n = ∫₀^{2π} e^{−ikR} cos nφ/(4πR) dφ, H_n = ∫₀^{2π} −(1+ikR) e^{−ikR} D cos nφ/(4πR³) dφ,
+    D = n_r′(r′ − r cosφ) + n_z′(z′ − z). Inputs are 1-D arrays of equal length P.
+    Returns G (P, n_max+1), H (P, n_max+1) complex and H_0^s (P,) real.
+    """
+    phi, w = gauss_legendre(n_phi)
+    phi = 0.5 * np.pi * (phi + 1.0)
+    w = 0.5 * np.pi * w / (2.0 * np.pi)  # includes the 2/(4π) of the half-range
+    cos_n = np.cos(np.outer(phi, np.arange(n_max + 1))) * w[:, None]  # (Q, N+1)
+    P = r.size
+    G = np.empty((P, n_max + 1), complex)
+    H = np.empty((P, n_max + 1), complex)
+    h0s = np.empty(P)
+    cphi = np.cos(phi)
+    step = max(1, _CHUNK // n_phi)
+    for a in range(0, P, step):
+        s = slice(a, a + step)
+        x, y, dz = r[s, None], rs[s, None], zs[s, None] - z[s, None]
+        R2 = (x * x + y * y + dz * dz) - (2.0 * x * y) * cphi
+        R = np.sqrt(R2)
+        inv_R = 1.0 / R
+        D = (nrs[s, None] * y + nzs[s, None] * dz) - (nrs[s, None] * x) * cphi
+        t = D * inv_R / R2  # D/R³
+        kR = k * R
+        c, sn = np.cos(kR), np.sin(kR)  # e^{−ikR} = c − i sn
+        g_re, g_im = (c * inv_R) @ cos_n, -((sn * inv_R) @ cos_n)
+        # −(1 + ikR) e^{−ikR} D/R³ = −t[(c + kR sn) + i(kR c − sn)]
+        h_re, h_im = -((t * (c + kR * sn)) @ cos_n), -((t * (kR * c - sn)) @ cos_n)
+        g0, h0 = static_ring_kernels(r[s], z[s], rs[s], zs[s], nrs[s], nzs[s])
+        G[s] = (g_re + (g0 - inv_R @ w)[:, None]) + 1j * g_im
+        H[s] = (h_re + (h0 + t @ w)[:, None]) + 1j * h_im
+        h0s[s] = h0
+    return G, H, h0s
+
+
+# ----------------------------------------------------------------------------- assembly
+def _nearest_xi(X, px, pz, n_samples=41):
+    """Parameter ξ* of the point of each element nearest each row point, and the distance.
+
+    X (E, 3, 2); px, pz (M,). Returns ξ* (M, E), distance (M, E); refined by one Newton step.
+    """
+    xs = np.linspace(-1.0, 1.0, n_samples)
+    yr, yz, _, _, _, _ = element_points(X, xs)  # (E, S)
+    d2 = (px[:, None, None] - yr[None]) ** 2 + (pz[:, None, None] - yz[None]) ** 2
+    j = np.argmin(d2, axis=-1)
+    return xs[j], np.sqrt(np.take_along_axis(d2, j[..., None], -1)[..., 0])
+
+
+def _special_rule(xi_star, n_side):
+    """Split-at-ξ* rule with the cubic map ξ = ξ* + (±1 − ξ*)u³ (BEM.md §b option 1).
+
+    xi_star (P,) → ξ (P, 2 n_side), weights (P, 2 n_side) on [−1, 1]. The Jacobian 3u²
+    cancels a logarithmic singularity at ξ*.
+    """
+    u, wu = _gauss01(n_side)
+    lo = (-1.0 - xi_star)[:, None]
+    hi = (1.0 - xi_star)[:, None]
+    x0 = xi_star[:, None]
+    xi = np.concatenate([x0 + lo * u ** 3, x0 + hi * u ** 3], axis=1)
+    w = np.concatenate([-lo * 3 * u ** 2 * wu, hi * 3 * u ** 2 * wu], axis=1)
+    # ξ* at an end: one side of length 2 with all 2 n_side points
+    u2, wu2 = _gauss01(2 * n_side)
+    end = np.abs(xi_star) > 1.0 - 1e-12
+    side = np.where(xi_star > 0, -2.0, 2.0)[:, None]
+    xi_end = np.clip(x0, -1, 1) + side * u2 ** 3
+    w_end = 2.0 * 3 * u2 ** 2 * wu2 + 0 * side
+    return np.where(end[:, None], xi_end, xi), np.where(end[:, None], w_end, w)
+
+
+@dataclass
+class _Operators:
+    H: np.ndarray  # (N+1, rows, E, 3) ∫ H_n N_a r′ ds′
+    G: np.ndarray  # (N+1, rows, E, 3) ∫ G_n N_a r′ ds′
+    c_static: np.ndarray  # (rows,) 1 + ∫ H_0^s r′ ds′
+
+
+def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_max: int, *,
+                       n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
+                       n_phi: int | None = None) -> _Operators:
+    """Element integrals ∫_e H_n N_a r′ds′, ∫_e G_n N_a r′ds′ for rows (ring points) × elements.
+
+    ``row_node`` (rows,) is the boundary node index of each row (−1 for interior CHIEF rings):
+    rows on an element use the split rule at their local node (log singularity); rows closer than
+    ``near_factor`` element lengths use it at the nearest point; all other pairs ``n_gauss``
+    Gauss points. Also returns C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature.
+    """
+    X = boundary.coordinates()
+    E = boundary.n_elements
+    M = row_r.size
+    # φ points per row chunk: the phase k(R* − ρ) ≤ 2k min(r, r′) ≤ 2kr of the row
+    n_phi_max = n_phi or phi_points(k, 2 * row_r.max(), n_max)
+    lengths = element_lengths(boundary)
+
+    xg, wg = gauss_legendre(n_gauss)
+    gr, gz, gj, gnr, gnz, gN = element_points(X, xg)  # (E, g)
+    wreg = (wg * gj * gr)[..., None] * gN  # (E, g, 3)
+
+    Hloc = np.empty((n_max + 1, M, E, 3), complex)
+    Gloc = np.empty((n_max + 1, M, E, 3), complex)
+    cstat = np.ones(M)
+    order = np.argsort(row_r)
+    rows_per_chunk = max(1, _CHUNK // (E * n_gauss * n_phi_max))
+    for a in range(0, M, rows_per_chunk):
+        s = order[a:a + rows_per_chunk]
+        shape = (s.size, E, n_gauss)
+        G, H, h0 = ring_kernels(
+            np.broadcast_to(row_r[s, None, None], shape).ravel(),
+            np.broadcast_to(row_z[s, None, None], shape).ravel(),
+            np.broadcast_to(gr, shape).ravel(), np.broadcast_to(gz, shape).ravel(),
+            np.broadcast_to(gnr, shape).ravel(), np.broadcast_to(gnz, shape).ravel(),
+            k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max))
+        Hloc[:, s] = np.einsum("meqn,eqa->nmea", H.reshape(*shape, -1), wreg)
+        Gloc[:, s] = np.einsum("meqn,eqa->nmea", G.reshape(*shape, -1), wreg)
+        cstat[s] += np.einsum("meq,eq->m", h0.reshape(shape), wreg.sum(-1))
+
+    # special pairs: singular (row node on the element) and near-singular
+    xi_star, dist = _nearest_xi(X, row_r, row_z)
+    on_elem = (row_node[:, None, None] >= 0) & (boundary.elements[None] == row_node[:, None, None])
+    singular = on_elem.any(-1)
+    local = np.argmax(on_elem, axis=-1)
+    xi_star = np.where(singular, np.array([-1.0, 0.0, 1.0])[local], xi_star)
+    special = singular | (dist < near_factor * lengths[None])
+    im, ie = np.nonzero(special)
+    if im.size:
+        xi, w = _special_rule(xi_star[im, ie], n_side)  # (P, q)
+        sr, sz, sj, snr, snz, sN = element_points(X[ie], xi)
+        wsp = (w * sj * sr)[..., None] * sN  # (P, q, 3)
+        q = xi.shape[1]
+        G, H, h0 = ring_kernels(
+            np.repeat(row_r[im], q), np.repeat(row_z[im], q), sr.ravel(), sz.ravel(),
+            snr.ravel(), snz.ravel(), k, n_max, n_phi_max)
+        Hloc[:, im, ie] = np.einsum("pqn,pqa->npa", H.reshape(im.size, q, -1), wsp)
+        Gloc[:, im, ie] = np.einsum("pqn,pqa->npa", G.reshape(im.size, q, -1), wsp)
+        c_new = np.einsum("pq,pq->p", h0.reshape(im.size, q), wsp.sum(-1))
+        _, h0_reg = static_ring_kernels(
+            np.broadcast_to(row_r[im, None], (im.size, n_gauss)),
+            np.broadcast_to(row_z[im, None], (im.size, n_gauss)),
+            gr[ie], gz[ie], gnr[ie], gnz[ie])
+        c_old = np.einsum("pq,pq->p", h0_reg, wreg[ie].sum(-1))
+        np.add.at(cstat, im, c_new - c_old)  # replace their regular-rule share of C_static
+    return _Operators(Hloc, Gloc, cstat)
+
+
+def incidence(boundary: Boundary) -> scipy.sparse.csr_matrix:
+    """Sparse map (element·3, node) from element-local node values to global nodes."""
+    E = boundary.n_elements
+    return scipy.sparse.csr_matrix(
+        (np.ones(3 * E), (np.arange(3 * E), boundary.elements.ravel())),
+        shape=(3 * E, boundary.n_nodes))
+
+
+# ----------------------------------------------------------------------------- CHIEF rings
+def _outline_segments(boundary: Boundary, per_element: int = 4):
+    """Chords approximating Γ: start (S, 2) and end (S, 2) points."""
+    xs = np.linspace(-1.0, 1.0, per_element + 1)
+    yr, yz, _, _, _, _ = element_points(boundary.coordinates(), xs)
+    pts = np.stack([yr, yz], -1)
+    return pts[:, :-1].reshape(-1, 2), pts[:, 1:].reshape(-1, 2)
+
+
+def section_area(boundary: Boundary) -> float:
+    """Area of the (r, z) cross-section enclosed by Γ (and the axis where Γ ends on it), m²."""
+    a, b = _outline_segments(boundary, 8)
+    return 0.5 * float(np.sum(a[:, 0] * b[:, 1] - b[:, 0] * a[:, 1]))
+
+
+def _inside(points, a, b):
+    """Even–odd test with a ray towards +r (the axis closure is never crossed)."""
+    pr, pz = points[:, :1], points[:, 1:]
+    straddle = (a[None, :, 1] > pz) != (b[None, :, 1] > pz)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rc = a[None, :, 0] + (pz - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (
+            b[None, :, 1] - a[None, :, 1])
+    return (np.count_nonzero(straddle & (rc > pr), axis=1) % 2) == 1
+
+
+def _depth_and_thickness(points, a, b):
+    """Distance d to Γ ∪ axis and local thickness d + (ray distance to the opposite side)."""
+    ab = b - a
+    ap = points[:, None, :] - a[None]
+    s = np.clip(np.einsum("psc,sc->ps", ap, ab) / np.einsum("sc,sc->s", ab, ab), 0.0, 1.0)
+    foot = a[None] + s[..., None] * ab[None]
+    dist = np.linalg.norm(points[:, None, :] - foot, axis=-1)
+    j = np.argmin(dist, axis=1)
+    d = dist[np.arange(len(points)), j]
+    u = (points - foot[np.arange(len(points)), j]) / d[:, None]
+    on_axis = points[:, 0] < d
+    d = np.where(on_axis, points[:, 0], d)
+    u = np.where(on_axis[:, None], np.array([1.0, 0.0]), u)
+    cross = u[:, None, 0] * ab[None, :, 1] - u[:, None, 1] * ab[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (ap[..., 1] * ab[None, :, 0] - ap[..., 0] * ab[None, :, 1]) / cross
+        sp = (ap[..., 1] * u[:, None, 0] - ap[..., 0] * u[:, None, 1]) / cross
+    hit = (t > 1e-12 * (1 + d[:, None])) & (sp >= 0) & (sp <= 1)
+    t_hit = np.where(hit, t, np.inf).min(axis=1)
+    with np.errstate(divide="ignore"):
+        t_axis = np.where(u[:, 0] < 0, points[:, 0] / -u[:, 0], np.inf)
+    return d, d + np.minimum(t_hit, t_axis)
+
+
+def chief_points(boundary: Boundary, count: int, *, seed: int = 0, min_depth: float = 0.25,
+                 candidates: int = 4000):
+    """Interior CHIEF rings (r, z): random points at least ``min_depth`` × local thickness from Γ
+    and from the axis, spread over the section by farthest-point sampling (BEM.md §d).
+    """
+    rng = np.random.default_rng(seed)
+    a, b = _outline_segments(boundary)
+    lo = np.array([boundary.r.min(), boundary.z.min()])
+    hi = np.array([boundary.r.max(), boundary.z.max()])
+    pts = lo + (hi - lo) * rng.random((candidates, 2))
+    pts = pts[_inside(pts, a, b)]
+    if len(pts):
+        d, thick = _depth_and_thickness(pts, a, b)
+        pts = pts[d >= min_depth * thick]
+    if len(pts) == 0:
+        raise ValueError(
+            "chief_points: found no interior point; is Γ closed and counter-clockwise?")
+    chosen = [int(rng.integers(len(pts)))]
+    dmin = np.linalg.norm(pts - pts[chosen[0]], axis=1)
+    for _ in range(min(count, len(pts)) - 1):
+        chosen.append(int(np.argmax(dmin)))
+        dmin = np.minimum(dmin, np.linalg.norm(pts - pts[chosen[-1]], axis=1))
+    return pts[chosen, 0], pts[chosen, 1]
+
+
+def default_chief_count(boundary: Boundary, frequency_max: float, c0: float = SOUND_SPEED) -> int:
+    """8 + 2 rings per λ² of section area at the highest frequency, at most 64."""
+    lam = c0 / frequency_max
+    return int(min(64, 8 + np.ceil(2 * section_area(boundary) / lam ** 2)))
+
+
+# ----------------------------------------------------------------------------- far field
+def bessel_j_orders(n_max: int, x) -> np.ndarray:
+    """J_0..J_{n_max}(x) for x ≥ 0, shape (n_max+1, *x.shape).
+
+    Upward recurrence J_{n+1} = (2n/x)J_n − J_{n−1} from ``j0``/``j1`` (stable for n < x);
+    arguments x < n_max + 2 are recomputed by ``scipy.special.jv``.
+    """
+    x = np.asarray(x, float)
+    J = np.empty((n_max + 1, *x.shape))
+    J[0] = scipy.special.j0(x)
+    if n_max >= 1:
+        J[1] = scipy.special.j1(x)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        two_over_x = 2.0 / x
+        for n in range(1, n_max):
+            J[n + 1] = n * two_over_x * J[n] - J[n - 1]
+    small = x < n_max + 2
+    if np.any(small):
+        J[:, small] = scipy.special.jv(np.arange(n_max + 1)[:, None], x[small][None])
+    return J
+
+
+def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int = 6,
+                        n_theta: int | None = None):
+    """Linear maps from nodal p and element-wise q to the far-field amplitude F_n(ϑ).
+
+    F_n(ϑ) = ½ ∫_Γ [p ∂E/∂n′ − E q] r′ds′ with E = iⁿ J_n(kr′sinϑ) e^{ikz′cosϑ} (BEM.md §e).
+    Returns Fp (n, θ, node), Fq (n, θ, element, 3) and the weights w (θ,) of GL in cos ϑ, so that
+    W = (π/ρ0c0) Σ_θ w |F|².
+    """
+    n_values = np.asarray(n_values)
+    extent = 2 * boundary.r.max() + np.ptp(boundary.z)
+    n_theta = n_theta or int(np.ceil(k * extent) + 20 + np.abs(n_values).max())
+    mu, wt = gauss_legendre(n_theta)
+    sin_t = np.sqrt(1.0 - mu * mu)
+    xg, wg = gauss_legendre(n_gauss)
+    yr, yz, jac, nr, nz, N = element_points(boundary.coordinates(), xg)
+    arg = k * yr[None] * sin_t[:, None, None]  # (T, E, g)
+    orders = np.abs(n_values)
+    J = bessel_j_orders(int(orders.max()) + 1, arg)
+    Jn = J[orders]
+    dJn = 0.5 * (np.where(orders[:, None, None, None] > 0, J[np.abs(orders - 1)], -J[1])
+                 - J[orders + 1])  # J_n′ = (J_{n−1} − J_{n+1})/2, J_{−1} = −J_1
+    phase = np.exp(1j * k * yz[None] * mu[:, None, None])[None]  # (1, T, E, g)
+    sign = np.where(n_values < 0, (-1.0) ** orders, 1.0)  # J_{-n} = (-1)^n J_n
+    ipow = (1j ** n_values * sign)[:, None, None, None]
+    Efun = ipow * Jn * phase
+    dE = ipow * phase * (k * sin_t[None, :, None, None] * nr[None, None] * dJn
+                         + 1j * k * mu[None, :, None, None] * nz[None, None] * Jn)
+    wq = 0.5 * (wg * jac * yr)[..., None] * N  # (E, g, 3)
+    Fp_local = np.einsum("nteg,ega->ntea", dE, wq)
+    Fq = -np.einsum("nteg,ega->ntea", Efun, wq)
+    S = incidence(boundary)
+    Fp = (S.T @ Fp_local.reshape(-1, 3 * boundary.n_elements).T).T.reshape(
+        len(n_values), n_theta, boundary.n_nodes)
+    return Fp, Fq, wt
+
+
+# ----------------------------------------------------------------------------- solver
+def nodal_to_elementwise(boundary: Boundary, nodal) -> np.ndarray:
+    """Element-wise values (element, 3, …) of a nodal field (node, …)."""
+    return np.asarray(nodal)[boundary.elements]
+
+
+@dataclass
+class RadiationResult:
+    """BEM solution at one frequency: pressure p (n, node, rhs), far field F (n, θ, rhs),
+    far-field weights (θ,), radiation resistance R (n, rhs, rhs) and power W (n, rhs)."""
+
+    pressure: np.ndarray
+    far_field: np.ndarray
+    theta_weights: np.ndarray
+    resistance: np.ndarray
+    power: np.ndarray
+
+
+class RadiationProblem:
+    """Exterior radiation problem of one boundary for many frequencies, harmonics and velocities.
+
+    CHIEF rings are chosen once (for ``frequency_max``) and checked by C_static ≈ 0; the check
+    rejects rings outside the body. ``solve`` assembles the integral operators for all n at once,
+    solves the (collocation + CHIEF) system by least squares per n for all right-hand sides and
+    returns far-field power and modal radiation resistance.
+    """
+
+    def __init__(self, boundary: Boundary, frequency_max: float, *, rho0: float = AIR_DENSITY,
+                 c0: float = SOUND_SPEED, chief_count: int | None = None, chief_seed: int = 0,
+                 n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5):
+        self.boundary = boundary
+        self.rho0, self.c0 = rho0, c0
+        self.opts = dict(n_gauss=n_gauss, n_side=n_side, near_factor=near_factor)
+        if chief_count is None:
+            chief_count = default_chief_count(boundary, frequency_max, c0)
+        cr, cz = chief_points(boundary, chief_count, seed=chief_seed) if chief_count else (
+            np.empty(0), np.empty(0))
+        good = np.zeros(0, bool)
+        if cr.size:  # a ring outside the body has C = 1 + ∫H_0^s ≠ 0 (BEM.md §d)
+            ops = integral_operators(boundary, cr, cz, np.full(cr.size, -1), 0.0, 0, **self.opts)
+            good = np.abs(ops.c_static) < 1e-4
+        self.chief_r, self.chief_z = cr[good], cz[good]
+        self.chief_rejected = int(np.count_nonzero(~good))
+        n = boundary.n_nodes
+        self.row_r = np.concatenate([boundary.r, self.chief_r])
+        self.row_z = np.concatenate([boundary.z, self.chief_z])
+        self.row_node = np.concatenate([np.arange(n), np.full(self.chief_r.size, -1)])
+        self.incidence = incidence(boundary).toarray()
+
+    def system(self, frequency: float, n_max: int):
+        """Matrices A (N+1, rows, node) and B (N+1, rows, element·3): A p = B q, q = −ikρ0c0 v."""
+        k = 2 * np.pi * frequency / self.c0
+        ops = integral_operators(self.boundary, self.row_r, self.row_z, self.row_node, k, n_max,
+                                 **self.opts)
+        n = self.boundary.n_nodes
+        c = ops.c_static[:n]
+        if np.any(c > 1 + 1e-6) or np.any(c < -1e-6):
+            raise ValueError(
+                f"boundary: solid-angle factor C outside [0, 1] (range {c.min():.3g}.."
+                f"{c.max():.3g}); the generator curve must run counter-clockwise in (r, z) "
+                "(outward normal (dz/ds, -dr/ds)) and be closed (or end on the axis)")
+        rows = self.row_r.size
+        E3 = 3 * self.boundary.n_elements
+        A = -(ops.H.reshape(n_max + 1, rows, E3) @ self.incidence)
+        A[:, np.arange(n), np.arange(n)] += c
+        B = -ops.G.reshape(n_max + 1, rows, E3)
+        return A, B, ops
+
+    def solve(self, frequency: float, n_values, velocity) -> RadiationResult:
+        """Solve for harmonics ``n_values`` with element-wise normal velocities.
+
+        velocity: (element, 3, rhs) shared by all n, or (n, element, 3, rhs), complex amplitude of
+        the outward normal velocity of the harmonic e^{inθ} (m/s).
+        """
+        n_values = np.atleast_1d(np.asarray(n_values, int))
+        v = np.asarray(velocity)
+        E = self.boundary.n_elements
+        if v.ndim == 3:
+            v = np.broadcast_to(v, (n_values.size, *v.shape))
+        if v.ndim != 4 or v.shape[1:3] != (E, 3) or v.shape[0] != n_values.size:
+            raise ValueError(f"velocity: expected shape (n, {E}, 3, rhs) or ({E}, 3, rhs), "
+                             f"got {np.shape(velocity)}")
+        k = 2 * np.pi * frequency / self.c0
+        orders = np.abs(n_values)
+        A, B, _ = self.system(frequency, int(orders.max()))
+        q = (-1j * k * self.rho0 * self.c0) * v.reshape(n_values.size, 3 * E, -1)
+        p = np.empty((n_values.size, self.boundary.n_nodes, q.shape[-1]), complex)
+        for i, order in enumerate(orders):  # one QR per harmonic, all right-hand sides at once
+            Q, Rm = scipy.linalg.qr(A[order], mode="economic", check_finite=False)
+            p[i] = scipy.linalg.solve_triangular(Rm, Q.conj().T @ (B[order] @ q[i]),
+                                                 check_finite=False)
+        Fp, Fq, wt = far_field_operators(self.boundary, k, n_values)
+        F = Fp @ p + Fq.reshape(n_values.size, wt.size, 3 * E) @ q
+        scale = np.pi / (self.rho0 * self.c0)
+        R = scale * np.einsum("t,nti,ntj->nij", wt, F.conj(), F)
+        return RadiationResult(p, F, wt, R, np.real(np.einsum("nii->ni", R)))
+
+
+def surface_mean_square(boundary: Boundary, velocity) -> np.ndarray:
+    """∫_Γ |v_n|² r ds (m³/s²) of element-wise velocities (element, 3, …); S⟨v²⟩ = π × this."""
+    xg, wg = gauss_legendre(6)
+    yr, _, jac, _, _, N = element_points(boundary.coordinates(), xg)
+    vq = np.einsum("eqa,ea...->eq...", N, np.asarray(velocity))
+    w = wg * jac * yr
+    return np.einsum("eq,eq...->...", w, np.abs(vq) ** 2)
+
+
+def radiation_efficiency(boundary: Boundary, power, velocity, rho0=AIR_DENSITY, c0=SOUND_SPEED):
+    """σ = W / (ρ0c0 S⟨v²⟩) with S⟨v²⟩ = π∫|v_n|² r ds for a harmonic e^{inθ} (BEM.md §e)."""
+    return np.asarray(power) / (rho0 * c0 * np.pi * surface_mean_square(boundary, velocity))
+
+
+def radiated_power(boundary, n: int, frequency: float, normal_velocity, **options) -> float:
+    """Sound power (W) radiated by the harmonic e^{inθ} of outward normal velocity.
+
+    ``normal_velocity``: complex amplitude at the boundary nodes (node,) or element-wise
+    (element, 3). ``boundary`` is a :class:`Boundary` or the dataset of
+    :func:`boundary_from_mesh`. Options go to :class:`RadiationProblem`.
+    """
+    b = as_boundary(boundary)
+    v = np.asarray(normal_velocity)
+    if v.shape == (b.n_nodes,):
+        v = nodal_to_elementwise(b, v)
+    if v.shape != (b.n_elements, 3):
+        raise ValueError(f"normal_velocity: expected shape ({b.n_nodes},) or ({b.n_elements}, 3),"
+                         f" got {v.shape}")
+    problem = RadiationProblem(b, frequency, **options)
+    return float(problem.solve(frequency, [n], v[..., None]).power[0, 0])
+
+
+def as_boundary(boundary) -> Boundary:
+    """A :class:`Boundary` from itself or from the dataset of :func:`boundary_from_mesh`."""
+    if isinstance(boundary, Boundary):
+        return boundary
+    if isinstance(boundary, xr.Dataset):
+        return Boundary(boundary["r"].values, boundary["z"].values,
+                        boundary["element_nodes"].values.astype(int),
+                        boundary["element_tag"].values.astype(int))
+    raise ValueError(f"boundary: expected a Boundary or a boundary Dataset, got {type(boundary)}")
+
+
+def boundary_from_polyline(vertices, max_length: float, tags=None) -> Boundary:
+    """Γ from straight segments through ``vertices`` (V, 2) = (r, z), counter-clockwise.
+
+    The outline is closed (last vertex joined to the first) unless both ends lie on the axis
+    r = 0, in which case the axis closes it and no element is placed there. Each segment is
+    split into equal quadratic elements no longer than ``max_length``; ``tags`` (per segment)
+    become element tags (default: the segment index).
+    """
+    v = np.asarray(vertices, float)
+    closed = not (abs(v[0, 0]) < 1e-12 and abs(v[-1, 0]) < 1e-12)
+    starts, ends = (v, np.roll(v, -1, axis=0)) if closed else (v[:-1], v[1:])
+    tags = np.arange(len(starts)) if tags is None else np.asarray(tags)
+    pts, el_tag = [], []
+    for a, b, t in zip(starts, ends, tags, strict=True):
+        m = max(1, int(np.ceil(np.linalg.norm(b - a) / max_length)))
+        s = np.linspace(0.0, 1.0, 2 * m + 1)[:-1]
+        pts.append(a + s[:, None] * (b - a))
+        el_tag += [t] * m
+    pts = np.concatenate(pts + ([] if closed else [v[-1:]]))
+    n_el = len(el_tag)
+    idx = np.stack([2 * np.arange(n_el), 2 * np.arange(n_el) + 1, 2 * np.arange(n_el) + 2], 1)
+    if closed:
+        idx %= len(pts)
+    return Boundary(pts[:, 0].clip(min=0.0), pts[:, 1], idx, np.asarray(el_tag))
