@@ -607,3 +607,266 @@ def boundary_from_polyline(vertices, max_length: float, tags=None) -> Boundary:
     if closed:
         idx %= len(pts)
     return Boundary(pts[:, 0].clip(min=0.0), pts[:, 1], idx, np.asarray(el_tag))
+
+
+# ----------------------------------------------------------------------------- wheel boundary
+RADIAL_TAGS = ("tread",)
+AXIAL_TAGS = ("web_face", "rim_face")
+RIGID_TAGS = ("bore", "axle")
+
+
+def _tag_names(mesh: xr.Dataset) -> list[str]:
+    meanings = mesh["edge_tag"].attrs.get("flag_meanings")
+    if meanings is None:
+        raise ValueError("mesh: edge_tag lacks the CF attribute 'flag_meanings' (mesh contract)")
+    return str(meanings).split()
+
+
+def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
+                       elements_per_wavelength: float = 6.0, c0: float = SOUND_SPEED
+                       ) -> xr.Dataset:
+    """BEM boundary of a mesh dataset (``boundary_edges``, ``edge_tag``; mesh contract).
+
+    Every quadratic FE boundary edge becomes m ≥ 1 BEM elements, m = ⌈L·epw·f_max/c0⌉, placed
+    along the FE edge by its own quadratic map, so FE boundary displacements interpolate exactly
+    (``source_node``/``source_weight``: the FE nodes and shape-function weights of each BEM
+    node). Edges on the axis r = 0 (tag ``axis`` or all nodes at r = 0) are left out. The hub
+    bore is kept as a rigid surface (v = 0; tags in :data:`RIGID_TAGS`, also the axle of a
+    wheelset, whose radiation the paper excludes) so that Γ stays closed.
+    """
+    for key in ("r", "z", "boundary_edges", "edge_tag"):
+        if key not in mesh:
+            raise ValueError(
+                f"mesh: missing variable '{key}' (mesh contract, docs/architecture.md)")
+    if not (frequency_max > 0 and elements_per_wavelength > 0):
+        raise ValueError("boundary_from_mesh: frequency_max and elements_per_wavelength "
+                         "(config radiation.elements_per_wavelength) must be positive")
+    names = _tag_names(mesh)
+    r, z = mesh["r"].values, mesh["z"].values
+    edges = mesh["boundary_edges"].values.astype(int)  # start, end, middle
+    tags = mesh["edge_tag"].values.astype(int)
+    fe_nodes = edges[:, [0, 2, 1]]  # FE order (start, middle, end) at ξ = −1, 0, 1
+    on_axis = np.all(np.abs(r[fe_nodes]) < 1e-12, axis=1)
+    if "axis" in names:
+        on_axis |= tags == names.index("axis")
+    fe_nodes, tags = fe_nodes[~on_axis], tags[~on_axis]
+    X = np.stack([r[fe_nodes], z[fe_nodes]], -1)
+    lengths = element_lengths(Boundary(r, z, fe_nodes, tags))
+    h = c0 / (frequency_max * elements_per_wavelength)
+    m = np.maximum(1, np.ceil(lengths / h - 1e-9).astype(int))
+
+    corner_ids = np.unique(fe_nodes[:, [0, 2]])
+    bem_of_corner = {int(c): i for i, c in enumerate(corner_ids)}
+    node_r, node_z = list(r[corner_ids]), list(z[corner_ids])
+    src_node = [[int(c), int(c), int(c)] for c in corner_ids]
+    src_w = [[1.0, 0.0, 0.0] for _ in corner_ids]
+    elements, el_tag, el_edge = [], [], []
+    for e in range(len(fe_nodes)):  # per FE edge (a few hundred): build the index lists
+        xi = np.linspace(-1.0, 1.0, 2 * m[e] + 1)
+        N, _ = shape_functions(xi[1:-1])
+        inner = N @ X[e]
+        first = len(node_r)
+        node_r += list(inner[:, 0])
+        node_z += list(inner[:, 1])
+        src_node += [list(fe_nodes[e])] * len(inner)
+        src_w += N.tolist()
+        ids = np.concatenate([[bem_of_corner[int(fe_nodes[e, 0])]],
+                              first + np.arange(len(inner)),
+                              [bem_of_corner[int(fe_nodes[e, 2])]]])
+        elements += [ids[2 * j:2 * j + 3] for j in range(m[e])]
+        el_tag += [tags[e]] * m[e]
+        el_edge += [e] * m[e]
+    b = Boundary(np.clip(node_r, 0.0, None), np.asarray(node_z), np.asarray(elements),
+                 np.asarray(el_tag))
+    nr = np.empty((b.n_elements, 3))
+    nz = np.empty((b.n_elements, 3))
+    for a, xi in enumerate((-1.0, 0.0, 1.0)):
+        _, _, _, nra, nza, _ = element_points(b.coordinates(), np.array([xi]))
+        nr[:, a], nz[:, a] = nra[:, 0], nza[:, 0]
+    flags = {"flag_values": np.arange(len(names), dtype=np.int8), "flag_meanings": " ".join(names)}
+    ds = xr.Dataset(
+        {
+            "r": ("bem_node", b.r, {"units": "m", "long_name": "radial coordinate of BEM node"}),
+            "z": ("bem_node", b.z, {"units": "m", "long_name": "axial coordinate of BEM node"}),
+            "source_node": (("bem_node", "fe_node"), np.asarray(src_node, np.int32),
+                            {"units": "1", "long_name": "mesh nodes interpolated to the BEM node"}),
+            "source_weight": (("bem_node", "fe_node"), np.asarray(src_w),
+                              {"units": "1", "long_name": "quadratic shape-function weights"}),
+            "element_nodes": (("bem_element", "element_node"), b.elements.astype(np.int32),
+                              {"units": "1", "long_name": "BEM nodes (start, middle, end)"}),
+            "element_tag": ("bem_element", b.tag.astype(np.int8),
+                            {"units": "1", "long_name": "surface tag", **flags}),
+            "element_edge": ("bem_element", np.asarray(el_edge, np.int32),
+                             {"units": "1", "long_name": "index of the non-axis mesh edge"}),
+            "normal_r": (("bem_element", "element_node"), nr,
+                         {"units": "1", "long_name": "outward normal, radial component"}),
+            "normal_z": (("bem_element", "element_node"), nz,
+                         {"units": "1", "long_name": "outward normal, axial component"}),
+        },
+        coords={"element_node": ["start", "middle", "end"]},
+        attrs={"frequency_max": float(frequency_max),
+               "elements_per_wavelength": float(elements_per_wavelength),
+               "hub_bore": "kept as a rigid surface (v = 0) so that the boundary is closed",
+               "rigid_tags": " ".join(RIGID_TAGS)},
+    )
+    return ds
+
+
+def surface_mask(boundary_ds: xr.Dataset, tags) -> np.ndarray:
+    """Element mask (element,) of the surfaces named ``tags``."""
+    names = boundary_ds["element_tag"].attrs["flag_meanings"].split()
+    codes = [names.index(t) for t in tags if t in names]
+    return np.isin(boundary_ds["element_tag"].values, codes)
+
+
+def surface_area(boundary, mask) -> float:
+    """Area 2π∫ r ds (m²) of the masked elements."""
+    b = as_boundary(boundary)
+    xg, wg = gauss_legendre(6)
+    yr, _, jac, _, _, _ = element_points(b.coordinates(), xg)
+    return float(2 * np.pi * ((jac * yr) @ wg)[np.asarray(mask)].sum())
+
+
+def modal_normal_shapes(boundary_ds: xr.Dataset, modes: xr.Dataset) -> np.ndarray:
+    """Element-wise normal displacement ψ = ũ_r n_r + ũ_z n_z (n, element, 3, mode) of the modes.
+
+    ``modes.boundary_shape`` (n, bnode, component, mode) holds ũ on the mesh boundary nodes
+    (coordinate ``bnode`` = mesh node index); the r and z components of the tilde form are
+    physical. Rigid surfaces (bore, axle) get ψ = 0.
+    """
+    shape = modes["boundary_shape"].transpose("n", "bnode", "component", "mode").values
+    bnode = modes["bnode"].values
+    lookup = np.full(int(max(bnode.max(), boundary_ds["source_node"].values.max())) + 1, -1)
+    lookup[bnode] = np.arange(bnode.size)
+    src = lookup[boundary_ds["source_node"].values]
+    if np.any(src < 0):
+        raise ValueError("modes: boundary_shape lacks nodes of the mesh boundary; modes.nc and "
+                         "mesh.nc must come from the same mesh")
+    w = boundary_ds["source_weight"].values
+    u = np.einsum("bk,nbkcm->nbcm", w, shape[:, src])  # (n, bem_node, component, mode)
+    el = boundary_ds["element_nodes"].values
+    psi = (u[:, el, 0] * boundary_ds["normal_r"].values[None, ..., None]
+           + u[:, el, 2] * boundary_ds["normal_z"].values[None, ..., None])
+    psi[:, surface_mask(boundary_ds, RIGID_TAGS)] = 0.0
+    return psi
+
+
+# ----------------------------------------------------------------------------- wheel results
+def third_octave_centres(low: float = 10.0, high: float = 10000.0) -> np.ndarray:
+    """Exact one-third-octave centre frequencies (IEC 61260-1 base 10) from ``rollnoise.bands``."""
+    from rollnoise import bands
+
+    return bands.third_octave_bands(low, high)["centre"]
+
+
+def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
+                    n_max: int | None = None, rho0: float = AIR_DENSITY, c0: float = SOUND_SPEED,
+                    elements_per_wavelength: float = 6.0, density_factor: float = 1.0,
+                    chief_seed: int = 0, log=None) -> xr.Dataset:
+    """Per-n radiation efficiencies and modal radiation resistance of one wheel.
+
+    For each frequency the boundary is the mesh outline refined to ≥ ``elements_per_wavelength``
+    (× ``density_factor``) elements per wavelength at that frequency (FE edges as the coarsest);
+    one BEM solve per (frequency, all n) serves three sets of right-hand sides per mode j: the
+    normal velocity ψ_j of the whole surface (→ R_n), of the radial surface (tread) only and of
+    the axial surfaces (web and rim faces) only.
+
+    - ``radiation_resistance`` R_n(i, j) = (π/ρ0c0)∫F_i* F_j sinϑ dϑ: W = q̇^H R_n q̇ for modal
+      velocity amplitudes q̇ of the harmonic e^{inθ} (×½ for cos nθ; ×ω² for displacements).
+    - ``sigma_radial_mode``/``sigma_axial_mode``: σ of mode j driven on that surface only,
+      σ = W/(ρ0c0 S⟨v²⟩) with S⟨v²⟩ = π∫|ψ|² r ds over that surface.
+    - ``sigma_radial``/``sigma_axial`` (the curves for eq. 36): the mean of the per-mode σ over the
+      modes below fmax labelled radial (resp. axial), each thus normalised to unit ⟨v²⟩ on its
+      surface; where an n has no mode of that label, the mean over all its modes below fmax.
+    """
+    n_all = modes["n"].values.astype(int)
+    n_values = n_all if n_max is None else n_all[n_all <= n_max]
+    if n_values.size == 0:
+        raise ValueError(f"wheel_radiation: no harmonic n <= {n_max} in modes (harmonics.max)")
+    frequencies = third_octave_centres() if frequencies is None else np.atleast_1d(frequencies)
+    sel = modes.sel(n=n_values)
+    labels = sel["label"].values.astype(str)
+    below = sel["below_fmax"].values.astype(bool)
+    M = sel.sizes["mode"]
+
+    # one boundary (and one CHIEF set) per refinement level
+    groups: dict = {}
+    for i, f in enumerate(frequencies):
+        bds = boundary_from_mesh(mesh, f, elements_per_wavelength * density_factor, c0)
+        key = tuple(np.bincount(bds["element_edge"].values))
+        groups.setdefault(key, (bds, []))[1].append(i)
+
+    nf, nn = frequencies.size, n_values.size
+    resistance = np.zeros((nn, nf, M, M), complex)
+    sig_r = np.full((nn, nf, M), np.nan)
+    sig_z = np.full((nn, nf, M), np.nan)
+    n_elements = np.zeros(nf, int)
+    n_chief = np.zeros(nf, int)
+    S_r = S_z = None
+    for bds, idx in groups.values():
+        b = as_boundary(bds)
+        mask_r, mask_z = surface_mask(bds, RADIAL_TAGS), surface_mask(bds, AXIAL_TAGS)
+        if S_r is None:
+            S_r, S_z = surface_area(b, mask_r), surface_area(b, mask_z)
+        psi = modal_normal_shapes(bds, sel)  # (n, E, 3, M)
+        psi_r = psi * mask_r[None, :, None, None]
+        psi_z = psi * mask_z[None, :, None, None]
+        rhs = np.concatenate([psi, psi_r, psi_z], axis=-1)
+        msq_r = surface_mean_square(b, np.moveaxis(psi_r, 0, 2))  # (n, M)
+        msq_z = surface_mean_square(b, np.moveaxis(psi_z, 0, 2))
+        problem = RadiationProblem(b, frequencies[idx].max(), rho0=rho0, c0=c0,
+                                   chief_seed=chief_seed)
+        for i in idx:  # one dense BEM problem per frequency
+            res = problem.solve(frequencies[i], n_values, rhs)
+            resistance[:, i] = res.resistance[:, :M, :M]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                sig_r[:, i] = np.where(msq_r > 0, res.power[:, M:2 * M] / (
+                    rho0 * c0 * np.pi * msq_r), np.nan)
+                sig_z[:, i] = np.where(msq_z > 0, res.power[:, 2 * M:] / (
+                    rho0 * c0 * np.pi * msq_z), np.nan)
+            n_elements[i], n_chief[i] = b.n_elements, problem.chief_r.size
+            if log is not None:
+                log(f"{frequencies[i]:9.2f} Hz: {b.n_elements} elements, "
+                    f"{problem.chief_r.size} CHIEF rings")
+
+    def curve(sig, label):
+        use = below & (labels == label)
+        use = np.where(use.any(-1, keepdims=True), use, below)[:, None, :]
+        use = use & np.isfinite(sig)
+        return np.where(use, sig, 0.0).sum(-1) / np.maximum(use.sum(-1), 1)
+
+    def var(dims, data, long_name, units):
+        return dims, data, {"long_name": long_name, "units": units}
+
+    nf_, nfm = ("n", "frequency"), ("n", "frequency", "mode")
+    return xr.Dataset(
+        {
+            "sigma_radial": var(nf_, curve(sig_r, "radial"),
+                                "radiation efficiency, radial motion of the tread", "1"),
+            "sigma_axial": var(nf_, curve(sig_z, "axial"),
+                               "radiation efficiency, axial motion of web and rim faces", "1"),
+            "sigma_radial_mode": var(nfm, sig_r, "radiation efficiency of the mode's tread "
+                                     "normal velocity", "1"),
+            "sigma_axial_mode": var(nfm, sig_z, "radiation efficiency of the mode's web and rim "
+                                    "face normal velocity", "1"),
+            "radiation_resistance": var(
+                ("n", "frequency", "mode", "mode2"), resistance,
+                "modal radiation resistance R_n, W = qdot^H R_n qdot for e^{in theta}", "s-1"),
+            "S_radial": var((), S_r, "radiating area of radial motion (tread)", "m2"),
+            "S_axial": var((), S_z, "radiating area of axial motion (web and rim faces)", "m2"),
+            "boundary_elements": var(("frequency",), n_elements, "BEM elements used", "1"),
+            "chief_rings": var(("frequency",), n_chief, "CHIEF rings used", "1"),
+            "label": var(("n", "mode"), labels, "dominant direction of the mode", "1"),
+            "f0": var(("n", "mode"), sel["f0"].values, "non-rotating natural frequency", "Hz"),
+        },
+        coords={"n": n_values, "frequency": ("frequency", frequencies,
+                                             {"units": "Hz", "long_name": "frequency"}),
+                "mode": np.arange(M), "mode2": np.arange(M)},
+        attrs={"air_density": rho0, "sound_speed": c0,
+               "elements_per_wavelength": elements_per_wavelength * density_factor,
+               "sigma_definition": "mean over the modes below fmax of that label of the per-mode "
+                                   "sigma, each normalised to unit <v^2> on its surface",
+               "hub_bore": "rigid (v = 0) surfaces: " + " ".join(RIGID_TAGS),
+               "formulation": "axi-harmonic collocation BEM with CHIEF, far-field power "
+                              "(rollnoise.radiation; shared BEM.md)"},
+    )
