@@ -44,7 +44,9 @@ import xarray as xr
 
 AIR_DENSITY = 1.2
 SOUND_SPEED = 343.0
-_CHUNK = 2_000_000  # complex numbers per (points × φ) work array
+_CHUNK = 100_000  # (points × φ) per kernel work array: cache-sized
+PHI_FACTOR = 0.6  # φ points per radian of k·2r (half the BEM.md rule; see validation.md)
+_ROW_CHUNK = 4_000_000  # (rows × elements × Gauss × φ) per assembly chunk
 
 
 # ----------------------------------------------------------------------------- elements
@@ -145,8 +147,13 @@ def static_ring_kernels(r, z, rs, zs, nrs, nzs):
 
 
 def phi_points(k: float, extent: float, n_max: int) -> int:
-    """Gauss–Legendre points in φ ∈ [0, π] for the ring kernels (BEM.md §b prototype rule)."""
-    return int(24 + np.ceil(1.2 * k * extent) + 2 * n_max)
+    """Gauss–Legendre points in φ ∈ [0, π] for the ring kernels: 24 + 0.6·k·extent + 2n_max.
+
+    ``extent`` = 2r of the collocation row bounds the phase k(R* − ρ) ≤ 2k·min(r, r′) along φ.
+    BEM.md's prototype used 1.2·k·(2r_max + Δz); halving the factor left the ring-source and
+    sphere errors unchanged (they are set by the boundary discretisation).
+    """
+    return int(24 + np.ceil(PHI_FACTOR * k * extent) + 2 * n_max)
 
 
 def ring_kernels(r, z, rs, zs, nrs, nzs, k: float, n_max: int, n_phi: int):
@@ -254,7 +261,7 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
     Gloc = np.empty((n_max + 1, M, E, 3), complex)
     cstat = np.ones(M)
     order = np.argsort(row_r)
-    rows_per_chunk = max(1, _CHUNK // (E * n_gauss * n_phi_max))
+    rows_per_chunk = max(1, _ROW_CHUNK // (E * n_gauss * n_phi_max))
     for a in range(0, M, rows_per_chunk):
         s = order[a:a + rows_per_chunk]
         shape = (s.size, E, n_gauss)
@@ -406,7 +413,7 @@ def bessel_j_orders(n_max: int, x) -> np.ndarray:
     return J
 
 
-def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int = 6,
+def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int = 4,
                         n_theta: int | None = None):
     """Linear maps from nodal p and element-wise q to the far-field amplitude F_n(ϑ).
 
@@ -489,7 +496,7 @@ class RadiationProblem:
         self.row_r = np.concatenate([boundary.r, self.chief_r])
         self.row_z = np.concatenate([boundary.z, self.chief_z])
         self.row_node = np.concatenate([np.arange(n), np.full(self.chief_r.size, -1)])
-        self.incidence = incidence(boundary).toarray()
+        self.incidence = incidence(boundary)
 
     def system(self, frequency: float, n_max: int):
         """Matrices A (N+1, rows, node) and B (N+1, rows, element·3): A p = B q, q = −ikρ0c0 v."""
@@ -505,7 +512,7 @@ class RadiationProblem:
                 "(outward normal (dz/ds, -dr/ds)) and be closed (or end on the axis)")
         rows = self.row_r.size
         E3 = 3 * self.boundary.n_elements
-        A = -(ops.H.reshape(n_max + 1, rows, E3) @ self.incidence)
+        A = -(self.incidence.T @ ops.H.reshape(-1, E3).T).T.reshape(n_max + 1, rows, n)
         A[:, np.arange(n), np.arange(n)] += c
         B = -ops.G.reshape(n_max + 1, rows, E3)
         return A, B, ops
