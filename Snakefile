@@ -14,6 +14,7 @@ include: "workflow/rules/mesh.smk"
 include: "workflow/rules/matrices.smk"
 include: "workflow/rules/modes.smk"
 include: "workflow/rules/track.smk"
+include: "workflow/rules/radiation.smk"
 
 
 rule all:

@@ -34,6 +34,7 @@ inside it is vectorised over collocation rows, elements and quadrature points in
 from __future__ import annotations
 
 import functools
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -766,10 +767,40 @@ def third_octave_centres(low: float = 10.0, high: float = 10000.0) -> np.ndarray
     return bands.third_octave_bands(low, high)["centre"]
 
 
+def _radiation_task(args):
+    """Solve one boundary at some frequencies: R (n, f, M, M), σ_r, σ_z (n, f, M), counts, log."""
+    bds, sel, freqs, fmax, rho0, c0, chief_seed = args
+    M = sel.sizes["mode"]
+    b = as_boundary(bds)
+    psi = modal_normal_shapes(bds, sel)  # (n, E, 3, M)
+    psi_r = psi * surface_mask(bds, RADIAL_TAGS)[None, :, None, None]
+    psi_z = psi * surface_mask(bds, AXIAL_TAGS)[None, :, None, None]
+    rhs = np.concatenate([psi, psi_r, psi_z], axis=-1)
+    norm_r = rho0 * c0 * np.pi * surface_mean_square(b, np.moveaxis(psi_r, 0, 2))  # (n, M)
+    norm_z = rho0 * c0 * np.pi * surface_mean_square(b, np.moveaxis(psi_z, 0, 2))
+    problem = RadiationProblem(b, fmax, rho0=rho0, c0=c0, chief_seed=chief_seed)
+    n_values = sel["n"].values.astype(int)
+    R = np.zeros((n_values.size, freqs.size, M, M), complex)
+    sr = np.full((n_values.size, freqs.size, M), np.nan)
+    sz = np.full_like(sr, np.nan)
+    lines = []
+    for i, f in enumerate(freqs):  # one dense BEM problem per frequency
+        start = time.perf_counter()
+        res = problem.solve(f, n_values, rhs)
+        R[:, i] = res.resistance[:, :M, :M]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sr[:, i] = np.where(norm_r > 0, res.power[:, M:2 * M] / norm_r, np.nan)
+            sz[:, i] = np.where(norm_z > 0, res.power[:, 2 * M:] / norm_z, np.nan)
+        lines.append(f"{f:9.2f} Hz: {b.n_elements} elements, {problem.chief_r.size} CHIEF rings,"
+                     f" {time.perf_counter() - start:.1f} s")
+    count = np.full(freqs.size, b.n_elements), np.full(freqs.size, problem.chief_r.size)
+    return R, sr, sz, count[0], count[1], lines
+
+
 def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
                     n_max: int | None = None, rho0: float = AIR_DENSITY, c0: float = SOUND_SPEED,
                     elements_per_wavelength: float = 6.0, density_factor: float = 1.0,
-                    chief_seed: int = 0, log=None) -> xr.Dataset:
+                    chief_seed: int = 0, workers: int = 1, log=None) -> xr.Dataset:
     """Per-n radiation efficiencies and modal radiation resistance of one wheel.
 
     For each frequency the boundary is the mesh outline refined to ≥ ``elements_per_wavelength``
@@ -785,6 +816,8 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     - ``sigma_radial``/``sigma_axial`` (the curves for eq. 36): the mean of the per-mode σ over the
       modes below fmax labelled radial (resp. axial), each thus normalised to unit ⟨v²⟩ on its
       surface; where an n has no mode of that label, the mean over all its modes below fmax.
+
+    ``workers`` > 1 solves frequency chunks in that many processes (set OPENBLAS_NUM_THREADS=1).
     """
     n_all = modes["n"].values.astype(int)
     n_values = n_all if n_max is None else n_all[n_all <= n_max]
@@ -809,32 +842,30 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     sig_z = np.full((nn, nf, M), np.nan)
     n_elements = np.zeros(nf, int)
     n_chief = np.zeros(nf, int)
-    S_r = S_z = None
-    for bds, idx in groups.values():
-        b = as_boundary(bds)
-        mask_r, mask_z = surface_mask(bds, RADIAL_TAGS), surface_mask(bds, AXIAL_TAGS)
-        if S_r is None:
-            S_r, S_z = surface_area(b, mask_r), surface_area(b, mask_z)
-        psi = modal_normal_shapes(bds, sel)  # (n, E, 3, M)
-        psi_r = psi * mask_r[None, :, None, None]
-        psi_z = psi * mask_z[None, :, None, None]
-        rhs = np.concatenate([psi, psi_r, psi_z], axis=-1)
-        msq_r = surface_mean_square(b, np.moveaxis(psi_r, 0, 2))  # (n, M)
-        msq_z = surface_mean_square(b, np.moveaxis(psi_z, 0, 2))
-        problem = RadiationProblem(b, frequencies[idx].max(), rho0=rho0, c0=c0,
-                                   chief_seed=chief_seed)
-        for i in idx:  # one dense BEM problem per frequency
-            res = problem.solve(frequencies[i], n_values, rhs)
-            resistance[:, i] = res.resistance[:, :M, :M]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                sig_r[:, i] = np.where(msq_r > 0, res.power[:, M:2 * M] / (
-                    rho0 * c0 * np.pi * msq_r), np.nan)
-                sig_z[:, i] = np.where(msq_z > 0, res.power[:, 2 * M:] / (
-                    rho0 * c0 * np.pi * msq_z), np.nan)
-            n_elements[i], n_chief[i] = b.n_elements, problem.chief_r.size
-            if log is not None:
-                log(f"{frequencies[i]:9.2f} Hz: {b.n_elements} elements, "
-                    f"{problem.chief_r.size} CHIEF rings")
+    first = next(iter(groups.values()))[0]
+    S_r = surface_area(first, surface_mask(first, RADIAL_TAGS))
+    S_z = surface_area(first, surface_mask(first, AXIAL_TAGS))
+    tasks = []
+    for bds, idx in groups.values():  # interleaved frequency chunks, one CHIEF set per group
+        fmax = float(frequencies[idx].max())
+        for w in range(max(1, min(workers, len(idx)))):
+            part = idx[w::max(1, workers)]
+            tasks.append((part, (bds, sel[["boundary_shape"]], frequencies[part], fmax, rho0, c0,
+                                 chief_seed)))
+    if workers > 1 and len(tasks) > 1:
+        import concurrent.futures
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("fork")  # no re-import of the caller's __main__
+        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+            results = list(pool.map(_radiation_task, [t[1] for t in tasks]))
+    else:
+        results = [_radiation_task(t[1]) for t in tasks]
+    for (part, _), (R, sr, sz, ne, nc, lines) in zip(tasks, results, strict=True):
+        resistance[:, part], sig_r[:, part], sig_z[:, part] = R, sr, sz
+        n_elements[part], n_chief[part] = ne, nc
+        for line in lines if log is not None else ():
+            log(line)
 
     def curve(sig, label):
         use = below & (labels == label)

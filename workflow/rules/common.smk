@@ -36,6 +36,8 @@ def all_outputs():
             f"{RESULTS}/tables/natural_frequencies_{wheel}.csv",
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
+            f"{RESULTS}/{wheel}/radiation.nc",
+            f"{RESULTS}/figures/radiation_efficiency_{wheel}.png",
         ]
     out += [
         f"{RESULTS}/track.nc",

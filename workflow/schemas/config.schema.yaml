@@ -156,3 +156,10 @@ properties:
   radiation:
     type: object
     description: sound radiation model and air properties
+    additionalProperties: false
+    properties:
+      model: {enum: [efficiency, modal], default: efficiency, description: "efficiency (eq. 36 with the BEM sigma_r,n, sigma_z,n) or modal (modal radiation resistance R_n)"}
+      table: {type: ["string", "null"], default: null, description: "CSV of user sigma_r,n / sigma_z,n used instead of the BEM efficiencies"}
+      air_density: {$ref: "#/$defs/positive", default: 1.2, description: "rho0 (kg/m^3)"}
+      sound_speed: {$ref: "#/$defs/positive", default: 343.0, description: "c0 (m/s)"}
+      elements_per_wavelength: {type: number, minimum: 2, default: 6, description: "BEM boundary elements per acoustic wavelength at each frequency (mesh edges are the coarsest)"}

@@ -1,0 +1,125 @@
+"""BEM on the wheel meshes: boundary extraction, interior ring source, modal radiation resistance
+and boundary-element convergence at 5 kHz (issue 6)."""
+
+import importlib.util
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from radiation_reference import quadratic_normals, ring_source_field, ring_source_power
+from rollnoise import radiation as rad
+from rollnoise.geometry import load_profile
+from rollnoise.mesh import build_mesh
+
+RHO, C = 1.2, 343.0
+
+
+@pytest.fixture(scope="module")
+def mesh():
+    return build_mesh(load_profile("config/wheels/straight_web.yaml"), 0.01)
+
+
+def synthetic_modes(mesh, n_values, fields):
+    """A modes dataset (contract of docs/architecture.md) whose ũ are given functions of (r, z)."""
+    bnode = np.unique(mesh["boundary_edges"].values)
+    r, z = mesh["r"].values[bnode], mesh["z"].values[bnode]
+    shape = np.zeros((len(n_values), bnode.size, 3, len(fields)))
+    for j, (_, ur, uz) in enumerate(fields):
+        shape[:, :, 0, j], shape[:, :, 2, j] = ur(r, z), uz(r, z)
+    labels = np.array([[lab for lab, _, _ in fields]] * len(n_values))
+    return xr.Dataset(
+        {"boundary_shape": (("n", "bnode", "component", "mode"), shape),
+         "label": (("n", "mode"), labels),
+         "below_fmax": (("n", "mode"), np.ones(labels.shape, np.int8)),
+         "f0": (("n", "mode"), np.ones(labels.shape))},
+        coords={"n": list(n_values), "bnode": bnode})
+
+
+SMOOTH_FIELDS = [("axial", lambda r, z: 0 * r, lambda r, z: ((r - 0.1) / 0.335) ** 2),
+                 ("radial", lambda r, z: (r / 0.435) ** 4, lambda r, z: 0.1 * (r / 0.435) ** 4)]
+
+
+def test_boundary_drops_axis_and_refines_to_six_per_wavelength():
+    ws = build_mesh(load_profile("config/wheels/wheelset.yaml"), 0.02)
+    names = ws["edge_tag"].attrs["flag_meanings"].split()
+    assert np.any(ws["edge_tag"].values == names.index("axis"))  # the test needs axis edges
+    bds = rad.boundary_from_mesh(ws, 5000.0)
+    b = rad.as_boundary(bds)
+    assert not np.any(np.all(b.r[b.elements] < 1e-12, axis=1))
+    assert rad.element_lengths(b).max() <= C / 5000.0 / 6 * (1 + 1e-9)
+    # closed outline that ends on the axis: the C identity gives values in (0, 1)
+    ops = rad.integral_operators(b, b.r, b.z, np.arange(b.n_nodes), 0.0, 0)
+    mid = b.elements[:, 1]
+    np.testing.assert_allclose(ops.c_static[mid], 0.5, atol=1e-4)
+
+
+def test_linear_displacement_interpolates_exactly_to_bem_nodes(mesh):
+    ur = lambda r, z: 1 + 2 * r + 3 * z  # noqa: E731
+    uz = lambda r, z: -1 + r - z  # noqa: E731
+    modes = synthetic_modes(mesh, [0], [("axial", ur, uz)])
+    bds = rad.boundary_from_mesh(mesh, 10000.0)  # refined: BEM nodes inside FE edges
+    b = rad.as_boundary(bds)
+    psi = rad.modal_normal_shapes(bds, modes)[0, ..., 0]
+    X = b.coordinates()
+    nr, nz = quadratic_normals(X)
+    expected = ur(X[..., 0], X[..., 1]) * nr + uz(X[..., 0], X[..., 1]) * nz
+    expected[rad.surface_mask(bds, rad.RIGID_TAGS)] = 0.0
+    np.testing.assert_allclose(psi, expected, atol=1e-9)
+
+
+def test_interior_ring_sources_on_wheel_mesh_at_rim_irregular_frequency(mesh):
+    f = 2854.0
+    k = 2 * np.pi * f / C
+    b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))
+    n_values = np.arange(11)
+    sources = [(0.42, 0.07), (0.115, 0.0), (0.25, 0.073)]  # rim, hub, web (off mid-plane)
+    fields = [ring_source_field(b.r, b.z, b.elements, s, k, n_values) for s in sources]
+    v = np.stack([np.moveaxis(q, -1, 0) for _, q in fields], -1) / (-1j * k * RHO * C)
+    res = rad.RadiationProblem(b, f).solve(f, n_values, v)
+    for j, (source, (p, _)) in enumerate(zip(sources, fields, strict=True)):
+        p_err = np.abs(res.pressure[..., j].T - p).max(0) / np.abs(p).max(0)
+        w_exact = np.array([ring_source_power(k, source[0], n) for n in n_values])
+        assert p_err.max() < 3e-3, (source, p_err)
+        assert np.abs(res.power[:, j] / w_exact - 1).max() < 5e-4, source
+
+
+def test_modal_resistance_is_hermitian_psd_and_matches_single_solve(mesh):
+    modes = synthetic_modes(mesh, [0, 2, 10], SMOOTH_FIELDS)
+    f = 800.0
+    ds = rad.wheel_radiation(mesh, modes, [f])
+    R = ds["radiation_resistance"].values[:, 0]  # (n, mode, mode2)
+    for Rn in R:
+        np.testing.assert_allclose(Rn, Rn.conj().T, rtol=0, atol=1e-12 * np.abs(Rn).max())
+        assert np.linalg.eigvalsh(Rn).min() > -1e-9 * np.abs(Rn).max()
+    # W = q^H R q equals the power of the combined velocity field solved on its own
+    bds = rad.boundary_from_mesh(mesh, f)
+    psi = rad.modal_normal_shapes(bds, modes)
+    q = np.array([0.3 - 0.2j, 1.0 + 0.5j])
+    for i, n in enumerate(modes["n"].values):
+        w_single = rad.radiated_power(bds, int(n), f, psi[i] @ q)
+        # rtol: the single solve uses fewer φ points (its n_max is n), a quadrature-level change
+        np.testing.assert_allclose(np.real(q.conj() @ R[i] @ q), w_single, rtol=1e-5)
+    assert ds["S_radial"] > 0 and ds["S_axial"] > ds["S_radial"]
+    assert np.all(ds["sigma_radial"].values > 0) and np.all(ds["sigma_axial"].values > 0)
+
+
+def _convergence_modes(mesh):
+    if importlib.util.find_spec("rollnoise.modes") is None or importlib.util.find_spec(
+            "rollnoise.fe") is None:
+        return synthetic_modes(mesh, [0, 1, 2, 4, 6, 10], SMOOTH_FIELDS), "synthetic"
+    from rollnoise import fe, modes
+
+    mats = fe.assemble(mesh, fe.Material(2.1e11, 0.3, 7850.0))
+    return modes.modal_basis(mesh, mats, [0, 1, 2, 4, 6, 10], fmax=8000.0), "fe"
+
+
+@pytest.mark.slow
+def test_doubling_element_density_changes_sigma_at_5khz_by_less_than_2_percent(mesh):
+    modes, _ = _convergence_modes(mesh)
+    base = rad.wheel_radiation(mesh, modes, [5000.0])
+    fine = rad.wheel_radiation(mesh, modes, [5000.0], density_factor=2.0)
+    assert fine["boundary_elements"].item() >= 1.5 * base["boundary_elements"].item()
+    for name in ("sigma_radial", "sigma_axial"):
+        change = np.abs(fine[name].values / base[name].values - 1)
+        assert change.max() < 0.02, (name, change)

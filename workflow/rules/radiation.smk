@@ -1,0 +1,38 @@
+# Stage radiation: axi-harmonic BEM of each wheel -> per-n radiation efficiencies, modal radiation
+# resistance (rollnoise.radiation), and the radiation-efficiency figure.
+
+
+rule radiation:
+    input:
+        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        code=code("radiation", "bands"),
+    output:
+        f"{RESULTS}/{{wheel}}/radiation.nc",
+    params:
+        config_slice=cfg("radiation", "harmonics"),
+    threads: 2
+    log:
+        "logs/radiation/{wheel}.log",
+    # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
+    cache: True
+    wildcard_constraints:
+        wheel="[A-Za-z0-9_-]+",
+    script:
+        "../scripts/radiation.py"
+
+
+rule figure_radiation_efficiency:
+    input:
+        radiation=f"{RESULTS}/{{wheel}}/radiation.nc",
+        code=code("plots_radiation"),
+    output:
+        f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
+    log:
+        "logs/figure_radiation_efficiency/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_radiation_efficiency/{{wheel}}.tsv"
+    wildcard_constraints:
+        wheel="[A-Za-z0-9_-]+",
+    script:
+        "../scripts/figure_radiation_efficiency.py"

@@ -1,0 +1,30 @@
+"""Rule radiation: mesh.nc + modes.nc -> radiation.nc (thin adapter around rollnoise.radiation)."""
+# ruff: noqa: E402, F821  (BLAS threads are fixed before numpy loads; snakemake is injected)
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one BLAS thread per worker process
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+import time
+
+from rollnoise import datasets, radiation
+
+sm = snakemake
+start = time.perf_counter()
+params = sm.params.config_slice
+rad = params["radiation"]
+mesh = datasets.read(sm.input.mesh)
+modes = datasets.read(sm.input.modes)
+lines = []
+ds = radiation.wheel_radiation(
+    mesh, modes, n_max=params["harmonics"]["max"],
+    rho0=rad.get("air_density", radiation.AIR_DENSITY),
+    c0=rad.get("sound_speed", radiation.SOUND_SPEED),
+    elements_per_wavelength=rad.get("elements_per_wavelength", 6),
+    workers=sm.threads, log=lines.append)
+ds.attrs["wheel"] = sm.wildcards.wheel
+datasets.write(ds, sm.output[0], params, [sm.input.mesh, sm.input.modes])
+with open(sm.log[0], "w") as log:
+    log.write("\n".join(lines) + "\n")
+    log.write(f"{sm.wildcards.wheel}: {ds.sizes['n']} harmonics x {ds.sizes['frequency']} "
+              f"frequencies x {ds.sizes['mode']} modes, {time.perf_counter() - start:.1f} s on "
+              f"{sm.threads} processes\n")
