@@ -118,8 +118,8 @@ def _convergence_modes(mesh):
 def test_doubling_element_density_changes_sigma_at_5khz_by_less_than_2_percent(mesh):
     modes, _ = _convergence_modes(mesh)
     base = rad.wheel_radiation(mesh, modes, [5000.0])
-    fine = rad.wheel_radiation(mesh, modes, [5000.0], density_factor=2.0)
-    assert fine["boundary_elements"].item() >= 1.5 * base["boundary_elements"].item()
+    fine = rad.wheel_radiation(mesh, modes, [5000.0], subdivide=2)
+    assert fine["boundary_elements"].item() == 2 * base["boundary_elements"].item()
     for name in ("sigma_radial", "sigma_axial"):
         change = np.abs(fine[name].values / base[name].values - 1)
         assert change.max() < 0.02, (name, change)

@@ -631,11 +631,12 @@ def _tag_names(mesh: xr.Dataset) -> list[str]:
 
 
 def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
-                       elements_per_wavelength: float = 6.0, c0: float = SOUND_SPEED
-                       ) -> xr.Dataset:
+                       elements_per_wavelength: float = 6.0, c0: float = SOUND_SPEED,
+                       subdivide: int = 1) -> xr.Dataset:
     """BEM boundary of a mesh dataset (``boundary_edges``, ``edge_tag``; mesh contract).
 
-    Every quadratic FE boundary edge becomes m ≥ 1 BEM elements, m = ⌈L·epw·f_max/c0⌉, placed
+    Every quadratic FE boundary edge becomes m BEM elements, m = ``subdivide``·max(1,
+    ⌈L·epw·f_max/c0⌉) (``subdivide`` = 2 doubles the density for convergence checks), placed
     along the FE edge by its own quadratic map, so FE boundary displacements interpolate exactly
     (``source_node``/``source_weight``: the FE nodes and shape-function weights of each BEM
     node). Edges on the axis r = 0 (tag ``axis`` or all nodes at r = 0) are left out. The hub
@@ -661,7 +662,7 @@ def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
     X = np.stack([r[fe_nodes], z[fe_nodes]], -1)
     lengths = element_lengths(Boundary(r, z, fe_nodes, tags))
     h = c0 / (frequency_max * elements_per_wavelength)
-    m = np.maximum(1, np.ceil(lengths / h - 1e-9).astype(int))
+    m = int(subdivide) * np.maximum(1, np.ceil(lengths / h - 1e-9).astype(int))
 
     corner_ids = np.unique(fe_nodes[:, [0, 2]])
     bem_of_corner = {int(c): i for i, c in enumerate(corner_ids)}
@@ -799,12 +800,12 @@ def _radiation_task(args):
 
 def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
                     n_max: int | None = None, rho0: float = AIR_DENSITY, c0: float = SOUND_SPEED,
-                    elements_per_wavelength: float = 6.0, density_factor: float = 1.0,
+                    elements_per_wavelength: float = 6.0, subdivide: int = 1,
                     chief_seed: int = 0, workers: int = 1, log=None) -> xr.Dataset:
     """Per-n radiation efficiencies and modal radiation resistance of one wheel.
 
     For each frequency the boundary is the mesh outline refined to ≥ ``elements_per_wavelength``
-    (× ``density_factor``) elements per wavelength at that frequency (FE edges as the coarsest);
+    elements per wavelength at that frequency (FE edges as the coarsest; × ``subdivide``);
     one BEM solve per (frequency, all n) serves three sets of right-hand sides per mode j: the
     normal velocity ψ_j of the whole surface (→ R_n), of the radial surface (tread) only and of
     the axial surfaces (web and rim faces) only.
@@ -832,7 +833,7 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     # one boundary (and one CHIEF set) per refinement level
     groups: dict = {}
     for i, f in enumerate(frequencies):
-        bds = boundary_from_mesh(mesh, f, elements_per_wavelength * density_factor, c0)
+        bds = boundary_from_mesh(mesh, f, elements_per_wavelength, c0, subdivide)
         key = tuple(np.bincount(bds["element_edge"].values))
         groups.setdefault(key, (bds, []))[1].append(i)
 
@@ -901,7 +902,7 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
                                              {"units": "Hz", "long_name": "frequency"}),
                 "mode": np.arange(M), "mode2": np.arange(M)},
         attrs={"air_density": rho0, "sound_speed": c0,
-               "elements_per_wavelength": elements_per_wavelength * density_factor,
+               "elements_per_wavelength": elements_per_wavelength, "subdivide": int(subdivide),
                "sigma_definition": "mean over the modes below fmax of that label of the per-mode "
                                    "sigma, each normalised to unit <v^2> on its surface",
                "hub_bore": "rigid (v = 0) surfaces: " + " ".join(RIGID_TAGS),
