@@ -123,3 +123,42 @@ def test_doubling_element_density_changes_sigma_at_5khz_by_less_than_2_percent(m
     for name in ("sigma_radial", "sigma_axial"):
         change = np.abs(fine[name].values / base[name].values - 1)
         assert change.max() < 0.02, (name, change)
+
+
+def test_wheel_radial_band_low_frequency_slopes(mesh):
+    """Radial tread motion of the wheel: σ_r,n ∝ (ka)^{2n+2} at the lowest bands (BEM.md §g)."""
+    fields = [("radial", lambda r, z: 1 + 0 * r, lambda r, z: 0 * r)]
+    modes = synthetic_modes(mesh, [0, 1, 2], fields)
+    ds = rad.wheel_radiation(mesh, modes, [10.0, 20.0])
+    s = ds["sigma_radial"].values
+    slope = np.log2(s[:, 1] / s[:, 0])
+    np.testing.assert_allclose(slope, [2.0, 4.0, 6.0], atol=0.1)
+
+
+def test_efficiency_table_round_trip_and_errors(tmp_path):
+    good = tmp_path / "sigma.csv"
+    good.write_text("n,frequency_hz,sigma_radial,sigma_axial\n0,100,0.1,0.01\n0,1000,0.9,0.8\n"
+                    "1,100,0.01,0.001\n1,1000,0.8,0.7\n")
+    ds = rad.read_efficiency_table(good)
+    assert ds["sigma_axial"].sel(n=1, frequency=1000.0) == 0.7
+    assert list(ds["n"].values) == [0, 1]
+    bad = tmp_path / "bad.csv"
+    bad.write_text("n,frequency_hz,sigma_radial,sigma_axial\n0,100,x,0.01\n")
+    with pytest.raises(ValueError, match="row 2, column 'sigma_radial'"):
+        rad.read_efficiency_table(bad)
+    ragged = tmp_path / "ragged.csv"
+    ragged.write_text("n,frequency_hz,sigma_radial,sigma_axial\n0,100,0.1,0.1\n1,200,0.1,0.1\n")
+    with pytest.raises(ValueError, match="same frequencies"):
+        rad.read_efficiency_table(ragged)
+    with pytest.raises(ValueError, match="radiation.table"):
+        rad.read_efficiency_table(tmp_path / "missing.csv")
+
+
+def test_bad_inputs_raise_one_clear_error(mesh):
+    modes = synthetic_modes(mesh, [0], SMOOTH_FIELDS)
+    with pytest.raises(ValueError, match="boundary_shape"):
+        rad.wheel_radiation(mesh, modes.drop_vars("boundary_shape"), [100.0])
+    with pytest.raises(ValueError, match="> 0 Hz"):
+        rad.wheel_radiation(mesh, modes, [0.0])
+    with pytest.raises(ValueError, match="boundary_edges"):
+        rad.boundary_from_mesh(mesh.drop_vars("boundary_edges"))

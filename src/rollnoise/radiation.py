@@ -820,11 +820,18 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
 
     ``workers`` > 1 solves frequency chunks in that many processes (set OPENBLAS_NUM_THREADS=1).
     """
+    missing = [v for v in ("boundary_shape", "label", "below_fmax", "f0") if v not in modes]
+    if missing:
+        raise ValueError(f"modes: missing {', '.join(missing)} (modes contract in "
+                         "docs/architecture.md); rebuild modes.nc with rollnoise.modes")
     n_all = modes["n"].values.astype(int)
     n_values = n_all if n_max is None else n_all[n_all <= n_max]
     if n_values.size == 0:
         raise ValueError(f"wheel_radiation: no harmonic n <= {n_max} in modes (harmonics.max)")
-    frequencies = third_octave_centres() if frequencies is None else np.atleast_1d(frequencies)
+    frequencies = (third_octave_centres() if frequencies is None
+                   else np.atleast_1d(np.asarray(frequencies, float)))
+    if not np.all(frequencies > 0):
+        raise ValueError(f"wheel_radiation: frequencies must be > 0 Hz, got {frequencies}")
     sel = modes.sel(n=n_values)
     labels = sel["label"].values.astype(str)
     below = sel["below_fmax"].values.astype(bool)
@@ -909,3 +916,42 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
                "formulation": "axi-harmonic collocation BEM with CHIEF, far-field power "
                               "(rollnoise.radiation; shared BEM.md)"},
     )
+
+
+def read_efficiency_table(path) -> xr.Dataset:
+    """User radiation efficiencies (config ``radiation.table``) as ``sigma_radial``/``sigma_axial``
+    (n, frequency), the variables of :func:`wheel_radiation` that eq. (36) uses.
+
+    CSV with header ``n,frequency_hz,sigma_radial,sigma_axial``, one row per (n, frequency), the
+    same frequencies for every n; σ ≥ 0.
+    """
+    import pandas as pd
+
+    where = f"{path} (config radiation.table)"
+    try:
+        table = pd.read_csv(path)
+    except FileNotFoundError:
+        raise ValueError(f"{where}: file not found") from None
+    columns = ["n", "frequency_hz", "sigma_radial", "sigma_axial"]
+    if list(table.columns) != columns:
+        raise ValueError(f"{where}: header must be '{','.join(columns)}', got "
+                         f"'{','.join(map(str, table.columns))}'")
+    for col in columns:
+        bad = pd.to_numeric(table[col], errors="coerce").isna()
+        if bad.any():
+            row = int(np.argmax(bad.values)) + 2
+            raise ValueError(f"{where}: row {row}, column '{col}': not a number")
+    table = table.astype(float)
+    if (table[["sigma_radial", "sigma_axial"]] < 0).any().any() or (table.frequency_hz <= 0).any():
+        raise ValueError(f"{where}: sigma must be >= 0 and frequency_hz > 0")
+    if table.duplicated(["n", "frequency_hz"]).any():
+        raise ValueError(f"{where}: duplicate (n, frequency_hz) rows")
+    grid = table.set_index(["n", "frequency_hz"]).sort_index()
+    ds = xr.Dataset.from_dataframe(grid).rename(frequency_hz="frequency")
+    if any(bool(ds[v].isnull().any()) for v in ("sigma_radial", "sigma_axial")):
+        raise ValueError(f"{where}: every n needs the same frequencies")
+    ds = ds.assign_coords(n=ds["n"].values.astype(int))
+    ds["frequency"].attrs = {"units": "Hz", "long_name": "frequency"}
+    ds["sigma_radial"].attrs = {"units": "1", "long_name": "radiation efficiency, radial (user)"}
+    ds["sigma_axial"].attrs = {"units": "1", "long_name": "radiation efficiency, axial (user)"}
+    return ds
