@@ -69,19 +69,29 @@ def test_linear_displacement_interpolates_exactly_to_bem_nodes(mesh):
 
 
 def test_interior_ring_sources_on_wheel_mesh_at_rim_irregular_frequency(mesh):
-    f = 2854.0
+    """2695 Hz is the first n = 0 interior eigenfrequency of this mesh's rim (BEM.md pitfall 8):
+    the plain collocation matrix is near-singular there; with CHIEF rows the ring sources are
+    reproduced, without them the rim source's power is visibly worse."""
+    f = 2695.0
     k = 2 * np.pi * f / C
     b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))
+    plain = rad.RadiationProblem(b, f, chief_count=0)
+    smallest = [np.linalg.svd(plain.system(freq, 0)[0][0], compute_uv=False)[-1]
+                for freq in (2500.0, f)]
+    assert smallest[1] < 1e-2 * smallest[0]  # an actual irregular frequency
     n_values = np.arange(11)
     sources = [(0.42, 0.07), (0.115, 0.0), (0.25, 0.073)]  # rim, hub, web (off mid-plane)
     fields = [ring_source_field(b.r, b.z, b.elements, s, k, n_values) for s in sources]
     v = np.stack([np.moveaxis(q, -1, 0) for _, q in fields], -1) / (-1j * k * RHO * C)
     res = rad.RadiationProblem(b, f).solve(f, n_values, v)
+    w_exact = np.array([[ring_source_power(k, s[0], n) for s in sources] for n in n_values])
     for j, (source, (p, _)) in enumerate(zip(sources, fields, strict=True)):
         p_err = np.abs(res.pressure[..., j].T - p).max(0) / np.abs(p).max(0)
-        w_exact = np.array([ring_source_power(k, source[0], n) for n in n_values])
         assert p_err.max() < 3e-3, (source, p_err)
-        assert np.abs(res.power[:, j] / w_exact - 1).max() < 5e-4, source
+        assert np.abs(res.power[:, j] / w_exact[:, j] - 1).max() < 5e-4, source
+    rim_plain = plain.solve(f, [0], v[:1, ..., :1]).power[0, 0] / w_exact[0, 0] - 1
+    rim_chief = res.power[0, 0] / w_exact[0, 0] - 1
+    assert abs(rim_plain) > 10 * abs(rim_chief)
 
 
 def test_modal_resistance_is_hermitian_psd_and_matches_single_solve(mesh):

@@ -200,7 +200,7 @@ def ring_kernels(r, z, rs, zs, nrs, nzs, k: float, n_max: int, n_phi: int):
 def _nearest_xi(X, px, pz, n_samples=41):
     """Parameter ξ* of the point of each element nearest each row point, and the distance.
 
-    X (E, 3, 2); px, pz (M,). Returns ξ* (M, E), distance (M, E); refined by one Newton step.
+    X (E, 3, 2); px, pz (M,). Returns ξ* (M, E) and distance (M, E) from 41 samples per element.
     """
     xs = np.linspace(-1.0, 1.0, n_samples)
     yr, yz, _, _, _, _ = element_points(X, xs)  # (E, S)
