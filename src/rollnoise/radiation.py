@@ -431,22 +431,21 @@ def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int 
     yr, yz, jac, nr, nz, N = element_points(boundary.coordinates(), xg)
     arg = k * yr[None] * sin_t[:, None, None]  # (T, E, g)
     orders = np.abs(n_values)
-    J = bessel_j_orders(int(orders.max()) + 1, arg)
-    Jn = J[orders]
-    dJn = 0.5 * (np.where(orders[:, None, None, None] > 0, J[np.abs(orders - 1)], -J[1])
-                 - J[orders + 1])  # J_n′ = (J_{n−1} − J_{n+1})/2, J_{−1} = −J_1
-    phase = np.exp(1j * k * yz[None] * mu[:, None, None])[None]  # (1, T, E, g)
-    sign = np.where(n_values < 0, (-1.0) ** orders, 1.0)  # J_{-n} = (-1)^n J_n
-    ipow = (1j ** n_values * sign)[:, None, None, None]
-    Efun = ipow * Jn * phase
-    dE = ipow * phase * (k * sin_t[None, :, None, None] * nr[None, None] * dJn
-                         + 1j * k * mu[None, :, None, None] * nz[None, None] * Jn)
+    J = bessel_j_orders(int(orders.max()) + 1, arg)  # (orders, T, E, g)
+    phase = np.exp(1j * k * yz[None] * mu[:, None, None])  # (T, E, g)
     wq = 0.5 * (wg * jac * yr)[..., None] * N  # (E, g, 3)
-    Fp_local = np.einsum("nteg,ega->ntea", dE, wq)
-    Fq = -np.einsum("nteg,ega->ntea", Efun, wq)
     S = incidence(boundary)
-    Fp = (S.T @ Fp_local.reshape(-1, 3 * boundary.n_elements).T).T.reshape(
-        len(n_values), n_theta, boundary.n_nodes)
+    Fp = np.empty((n_values.size, n_theta, boundary.n_nodes), complex)
+    Fq = np.empty((n_values.size, n_theta, boundary.n_elements, 3), complex)
+    for i, order in enumerate(orders):  # one n at a time: bounded memory
+        dJ = 0.5 * ((J[order - 1] if order > 0 else -J[1]) - J[order + 1])  # J_n′
+        # E_{−n} = E_n: i^{−n} J_{−n} = i^{−n} (−1)^n J_n = iⁿ J_n
+        ipow_phase = (1j ** order) * phase
+        E_fun = ipow_phase * J[order]
+        dE = ipow_phase * (k * sin_t[:, None, None] * nr[None] * dJ
+                           + 1j * k * mu[:, None, None] * nz[None] * J[order])
+        Fp[i] = (S.T @ np.einsum("teg,ega->tea", dE, wq).reshape(n_theta, -1).T).T
+        Fq[i] = -np.einsum("teg,ega->tea", E_fun, wq)
     return Fp, Fq, wt
 
 
@@ -500,7 +499,8 @@ class RadiationProblem:
         self.incidence = incidence(boundary)
 
     def system(self, frequency: float, n_max: int):
-        """Matrices A (N+1, rows, node) and B (N+1, rows, element·3): A p = B q, q = −ikρ0c0 v."""
+        """Matrices A (N+1, rows, node), B (N+1, rows, element·3) with A p = B q, q = −ikρ0c0 v,
+        and C_static (rows,)."""
         k = 2 * np.pi * frequency / self.c0
         ops = integral_operators(self.boundary, self.row_r, self.row_z, self.row_node, k, n_max,
                                  **self.opts)
@@ -515,8 +515,10 @@ class RadiationProblem:
         E3 = 3 * self.boundary.n_elements
         A = -(self.incidence.T @ ops.H.reshape(-1, E3).T).T.reshape(n_max + 1, rows, n)
         A[:, np.arange(n), np.arange(n)] += c
-        B = -ops.G.reshape(n_max + 1, rows, E3)
-        return A, B, ops
+        ops.H = None  # free the element-local H before the solve (memory)
+        B = ops.G.reshape(n_max + 1, rows, E3)
+        B *= -1.0
+        return A, B, ops.c_static
 
     def solve(self, frequency: float, n_values, velocity) -> RadiationResult:
         """Solve for harmonics ``n_values`` with element-wise normal velocities.
