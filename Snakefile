@@ -13,6 +13,8 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/mesh.smk"
 include: "workflow/rules/matrices.smk"
 include: "workflow/rules/modes.smk"
+include: "workflow/rules/campbell.smk"
+include: "workflow/rules/mobility.smk"
 include: "workflow/rules/track.smk"
 include: "workflow/rules/radiation.smk"
 

@@ -39,6 +39,8 @@ def all_outputs():
             f"{RESULTS}/{wheel}/radiation.nc",
             f"{RESULTS}/figures/radiation_efficiency_{wheel}.png",
         ]
+    out += campbell_outputs()  # workflow/rules/campbell.smk
+    out += mobility_outputs()  # workflow/rules/mobility.smk
     out += [
         f"{RESULTS}/track.nc",
         f"{RESULTS}/contact_filter.nc",
