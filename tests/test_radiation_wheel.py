@@ -131,7 +131,9 @@ def test_doubling_element_density_changes_sigma_at_5khz_by_less_than_2_percent(m
     fine = rad.wheel_radiation(mesh, modes, [5000.0], subdivide=2)
     assert fine["boundary_elements"].item() == 2 * base["boundary_elements"].item()
     for name in ("sigma_radial", "sigma_axial"):
-        change = np.abs(fine[name].values / base[name].values - 1)
+        ok = np.isfinite(base[name].values)  # NaN: no mode below fmax for that n
+        assert ok.sum() >= 5
+        change = np.abs(fine[name].values[ok] / base[name].values[ok] - 1)
         assert change.max() < 0.02, (name, change)
 
 

@@ -818,7 +818,8 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
       σ = W/(ρ0c0 S⟨v²⟩) with S⟨v²⟩ = π∫|ψ|² r ds over that surface.
     - ``sigma_radial``/``sigma_axial`` (the curves for eq. 36): the mean of the per-mode σ over the
       modes below fmax labelled radial (resp. axial), each thus normalised to unit ⟨v²⟩ on its
-      surface; where an n has no mode of that label, the mean over all its modes below fmax.
+      surface; where an n has no mode of that label, the mean over all its modes below fmax
+      (NaN if it has none).
 
     ``workers`` > 1 solves frequency chunks in that many processes (set OPENBLAS_NUM_THREADS=1).
     """
@@ -881,7 +882,9 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
         use = below & (labels == label)
         use = np.where(use.any(-1, keepdims=True), use, below)[:, None, :]
         use = use & np.isfinite(sig)
-        return np.where(use, sig, 0.0).sum(-1) / np.maximum(use.sum(-1), 1)
+        count = use.sum(-1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(count > 0, np.where(use, sig, 0.0).sum(-1) / count, np.nan)
 
     def var(dims, data, long_name, units):
         return dims, data, {"long_name": long_name, "units": units}
