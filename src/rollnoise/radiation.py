@@ -859,10 +859,13 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     tasks = []
     for bds, idx in groups.values():  # interleaved frequency chunks, one CHIEF set per group
         fmax = float(frequencies[idx].max())
-        for w in range(max(1, min(workers, len(idx)))):
-            part = idx[w::max(1, workers)]
+        chunks = 1 if workers <= 1 else min(len(idx), 3 * workers)  # small tail per worker
+        for w in range(chunks):
+            part = idx[w::chunks]
             tasks.append((part, (bds, sel[["boundary_shape"]], frequencies[part], fmax, rho0, c0,
                                  chief_seed)))
+    # largest first (cost ~ elements² per frequency) so that the last task to start is short
+    tasks.sort(key=lambda t: -len(t[0]) * t[1][0].sizes["bem_element"] ** 2)
     if workers > 1 and len(tasks) > 1:
         import concurrent.futures
         import multiprocessing

@@ -2,8 +2,10 @@
 # ruff: noqa: E402, F821  (BLAS threads are fixed before numpy loads; snakemake is injected)
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one BLAS thread per worker process
-os.environ.setdefault("OMP_NUM_THREADS", "1")
+# The job's threads are used as worker processes (frequency chunks), each with one BLAS thread.
+# Snakemake exports OPENBLAS_NUM_THREADS = threads, so override it (setdefault would not).
+for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "GOTO_NUM_THREADS"):
+    os.environ[var] = "1"
 import time
 
 from rollnoise import datasets, radiation
