@@ -74,7 +74,8 @@ def test_interior_ring_sources_on_wheel_mesh_at_rim_irregular_frequency(mesh):
     reproduced, without them the rim source's power is visibly worse."""
     f = 2695.0
     k = 2 * np.pi * f / C
-    b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))
+    # no merging of the rigid bore: the ring source puts q ≠ 0 there, which must be resolved
+    b = rad.as_boundary(rad.boundary_from_mesh(mesh, f, rigid_max_length=0.0))
     plain = rad.RadiationProblem(b, f, chief_count=0)
     smallest = [np.linalg.svd(plain.system(freq, 0)[0][0], compute_uv=False)[-1]
                 for freq in (2500.0, f)]
@@ -174,3 +175,22 @@ def test_bad_inputs_raise_one_clear_error(mesh):
         rad.wheel_radiation(mesh, modes, [0.0])
     with pytest.raises(ValueError, match="boundary_edges"):
         rad.boundary_from_mesh(mesh.drop_vars("boundary_edges"))
+
+
+def test_merged_rigid_bore_changes_sigma_by_less_than_half_a_percent(mesh):
+    """Straight rigid runs (v = 0) merged into elements ≤ 5 cm vs. one element per FE edge."""
+    ws = build_mesh(load_profile("config/wheels/wheelset.yaml"), 0.02)
+    merged, full = (rad.boundary_from_mesh(ws, 1000.0, rigid_max_length=c) for c in (0.05, 0.0))
+    rigid = rad.surface_mask(merged, rad.RIGID_TAGS)
+    assert merged.sizes["bem_element"] < full.sizes["bem_element"]
+    assert np.count_nonzero(~rigid) == np.count_nonzero(~rad.surface_mask(full, rad.RIGID_TAGS))
+    assert rad.element_lengths(rad.as_boundary(merged))[rigid].max() <= 0.05 * (1 + 1e-9)
+    modes = synthetic_modes(mesh, [0, 1, 4], SMOOTH_FIELDS)
+    results = []
+    for cap in (0.05, 0.0):
+        bds = rad.boundary_from_mesh(mesh, 1000.0, rigid_max_length=cap)
+        b = rad.as_boundary(bds)
+        psi = rad.modal_normal_shapes(bds, modes)
+        res = rad.RadiationProblem(b, 1000.0).solve(1000.0, [0, 1, 4], psi)
+        results.append(res.power)
+    np.testing.assert_allclose(results[0], results[1], rtol=5e-3)

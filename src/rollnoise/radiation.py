@@ -632,9 +632,59 @@ def _tag_names(mesh: xr.Dataset) -> list[str]:
     return str(meanings).split()
 
 
+def _merge_rigid_runs(fe_nodes, tags, X, lengths, rigid, target):
+    """Boundary segments: every FE edge, except that consecutive straight collinear edges of
+    one rigid surface (v = 0: bore, axle) are merged into straight segments up to ``target`` long
+    (the BEM need not resolve an FE mesh finer than the wavelength where nothing vibrates).
+
+    Returns a list of (FE nodes (start, middle, end), X (3, 2), tag, first edge, composite).
+    """
+    chord = X[:, 2] - X[:, 0]
+    straight = np.linalg.norm(X[:, 1] - 0.5 * (X[:, 0] + X[:, 2]), axis=1) < 1e-9 * lengths
+    direction = chord / np.linalg.norm(chord, axis=1, keepdims=True)
+    by_start = {int(a): e for e, a in enumerate(fe_nodes[:, 0])}
+    successor = np.array([by_start.get(int(b), -1) for b in fe_nodes[:, 2]])
+
+    def joins(e):  # edge e continues into its successor as one straight rigid line
+        f = successor[e]
+        return (f >= 0 and rigid[e] and rigid[f] and straight[e] and straight[f]
+                and tags[e] == tags[f] and direction[e] @ direction[f] > 1 - 1e-12)
+
+    has_pred = np.zeros(len(fe_nodes), bool)
+    for e in range(len(fe_nodes)):
+        if joins(e):
+            has_pred[successor[e]] = True
+    segments, seen = [], np.zeros(len(fe_nodes), bool)
+    for e0 in [*np.flatnonzero(~has_pred), *range(len(fe_nodes))]:
+        if seen[e0]:
+            continue
+        run = [e0]
+        seen[e0] = True
+        while joins(run[-1]) and not seen[successor[run[-1]]]:
+            run.append(successor[run[-1]])
+            seen[run[-1]] = True
+        if len(run) == 1:
+            segments.append((fe_nodes[e0], X[e0], tags[e0], e0, False))
+            continue
+        chunk = [run[0]]
+        for e in [*run[1:], None]:
+            if e is not None and lengths[chunk + [e]].sum() <= target * (1 + 1e-9):
+                chunk.append(e)
+                continue
+            a, b = fe_nodes[chunk[0], 0], fe_nodes[chunk[-1], 2]
+            Xa, Xb = X[chunk[0], 0], X[chunk[-1], 2]
+            if len(chunk) == 1:
+                segments.append((fe_nodes[chunk[0]], X[chunk[0]], tags[chunk[0]], chunk[0], False))
+            else:
+                segments.append((np.array([a, a, b]), np.stack([Xa, 0.5 * (Xa + Xb), Xb]),
+                                 tags[chunk[0]], chunk[0], True))
+            chunk = [e] if e is not None else []
+    return segments
+
+
 def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
                        elements_per_wavelength: float = 6.0, c0: float = SOUND_SPEED,
-                       subdivide: int = 1) -> xr.Dataset:
+                       subdivide: int = 1, rigid_max_length: float = 0.05) -> xr.Dataset:
     """BEM boundary of a mesh dataset (``boundary_edges``, ``edge_tag``; mesh contract).
 
     Every quadratic FE boundary edge becomes m BEM elements, m = ``subdivide``·max(1,
@@ -643,7 +693,9 @@ def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
     (``source_node``/``source_weight``: the FE nodes and shape-function weights of each BEM
     node). Edges on the axis r = 0 (tag ``axis`` or all nodes at r = 0) are left out. The hub
     bore is kept as a rigid surface (v = 0; tags in :data:`RIGID_TAGS`, also the axle of a
-    wheelset, whose radiation the paper excludes) so that Γ stays closed.
+    wheelset, whose radiation the paper excludes) so that Γ stays closed; straight runs of a
+    rigid surface are merged into elements up to min(λ/epw, ``rigid_max_length``) long
+    (0 disables merging).
     """
     for key in ("r", "z", "boundary_edges", "edge_tag"):
         if key not in mesh:
@@ -665,28 +717,36 @@ def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
     lengths = element_lengths(Boundary(r, z, fe_nodes, tags))
     h = c0 / (frequency_max * elements_per_wavelength)
     m = int(subdivide) * np.maximum(1, np.ceil(lengths / h - 1e-9).astype(int))
+    rigid = np.isin(tags, [names.index(t) for t in RIGID_TAGS if t in names])
+    segments = _merge_rigid_runs(fe_nodes, tags, X, lengths, rigid,
+                                 min(h, rigid_max_length) / int(subdivide))
 
-    corner_ids = np.unique(fe_nodes[:, [0, 2]])
+    corner_ids = np.unique([[seg[0][0], seg[0][2]] for seg in segments])
     bem_of_corner = {int(c): i for i, c in enumerate(corner_ids)}
     node_r, node_z = list(r[corner_ids]), list(z[corner_ids])
     src_node = [[int(c), int(c), int(c)] for c in corner_ids]
     src_w = [[1.0, 0.0, 0.0] for _ in corner_ids]
     elements, el_tag, el_edge = [], [], []
-    for e in range(len(fe_nodes)):  # per FE edge (a few hundred): build the index lists
-        xi = np.linspace(-1.0, 1.0, 2 * m[e] + 1)
+    for nodes, Xe, tag, edge, composite in segments:  # a few hundred: build the index lists
+        me = 1 if composite else m[edge]
+        xi = np.linspace(-1.0, 1.0, 2 * me + 1)
         N, _ = shape_functions(xi[1:-1])
-        inner = N @ X[e]
+        inner = N @ Xe
         first = len(node_r)
         node_r += list(inner[:, 0])
         node_z += list(inner[:, 1])
-        src_node += [list(fe_nodes[e])] * len(inner)
-        src_w += N.tolist()
-        ids = np.concatenate([[bem_of_corner[int(fe_nodes[e, 0])]],
-                              first + np.arange(len(inner)),
-                              [bem_of_corner[int(fe_nodes[e, 2])]]])
-        elements += [ids[2 * j:2 * j + 3] for j in range(m[e])]
-        el_tag += [tags[e]] * m[e]
-        el_edge += [e] * m[e]
+        if composite:  # rigid straight run (v = 0): linear weights between its end nodes
+            t = 0.5 * (xi[1:-1] + 1.0)
+            src_node += [[nodes[0], nodes[0], nodes[2]]] * len(inner)
+            src_w += np.stack([1.0 - t, 0.0 * t, t], -1).tolist()
+        else:
+            src_node += [list(nodes)] * len(inner)
+            src_w += N.tolist()
+        ids = np.concatenate([[bem_of_corner[int(nodes[0])]], first + np.arange(len(inner)),
+                              [bem_of_corner[int(nodes[2])]]])
+        elements += [ids[2 * j:2 * j + 3] for j in range(me)]
+        el_tag += [tag] * me
+        el_edge += [edge] * me
     b = Boundary(np.clip(node_r, 0.0, None), np.asarray(node_z), np.asarray(elements),
                  np.asarray(el_tag))
     nr = np.empty((b.n_elements, 3))
