@@ -239,13 +239,17 @@ class _Operators:
 
 def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_max: int, *,
                        n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
-                       n_phi: int | None = None) -> _Operators:
+                       n_phi: int | None = None, contract=None) -> _Operators:
     """Element integrals ∫_e H_n N_a r′ds′, ∫_e G_n N_a r′ds′ for rows (ring points) × elements.
 
     ``row_node`` (rows,) is the boundary node index of each row (−1 for interior CHIEF rings):
     rows on an element use the split rule at their local node (log singularity); rows closer than
     ``near_factor`` element lengths use it at the nearest point; all other pairs ``n_gauss``
     Gauss points. Also returns C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature.
+
+    ``contract = (orders (K,), q (K, element·3, rhs))`` saves memory: H is then assembled to
+    nodes, H (N+1, rows, node), and G is returned applied to q, G (K, rows, rhs) with
+    G[k] = ∫G_{orders[k]} q_k; neither element-local array is stored.
     """
     X = boundary.coordinates()
     E = boundary.n_elements
@@ -258,8 +262,14 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
     gr, gz, gj, gnr, gnz, gN = element_points(X, xg)  # (E, g)
     wreg = (wg * gj * gr)[..., None] * gN  # (E, g, 3)
 
-    Hloc = np.empty((n_max + 1, M, E, 3), complex)
-    Gloc = np.empty((n_max + 1, M, E, 3), complex)
+    if contract is None:
+        Hloc = np.empty((n_max + 1, M, E, 3), complex)
+        Gloc = np.empty((n_max + 1, M, E, 3), complex)
+    else:
+        orders, qv = contract
+        S = incidence(boundary)
+        Hloc = np.zeros((n_max + 1, M, boundary.n_nodes), complex)  # nodal H
+        Gloc = np.zeros((len(orders), M, qv.shape[-1]), complex)  # G applied to q
     cstat = np.ones(M)
     order = np.argsort(row_r)
     rows_per_chunk = max(1, _ROW_CHUNK // (E * n_gauss * n_phi_max))
@@ -272,8 +282,13 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
             np.broadcast_to(gr, shape).ravel(), np.broadcast_to(gz, shape).ravel(),
             np.broadcast_to(gnr, shape).ravel(), np.broadcast_to(gnz, shape).ravel(),
             k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max))
-        Hloc[:, s] = np.einsum("meqn,eqa->nmea", H.reshape(*shape, -1), wreg)
-        Gloc[:, s] = np.einsum("meqn,eqa->nmea", G.reshape(*shape, -1), wreg)
+        Hc = np.einsum("meqn,eqa->nmea", H.reshape(*shape, -1), wreg)
+        Gc = np.einsum("meqn,eqa->nmea", G.reshape(*shape, -1), wreg)
+        if contract is None:
+            Hloc[:, s], Gloc[:, s] = Hc, Gc
+        else:
+            Hloc[:, s] = (S.T @ Hc.reshape(-1, 3 * E).T).T.reshape(n_max + 1, s.size, -1)
+            Gloc[:, s] = Gc.reshape(n_max + 1, s.size, 3 * E)[orders] @ qv
         cstat[s] += np.einsum("meq,eq->m", h0.reshape(shape), wreg.sum(-1))
 
     # special pairs: singular (row node on the element) and near-singular
@@ -292,8 +307,20 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
         G, H, h0 = ring_kernels(
             np.repeat(row_r[im], q), np.repeat(row_z[im], q), sr.ravel(), sz.ravel(),
             snr.ravel(), snz.ravel(), k, n_max, n_phi_max)
-        Hloc[:, im, ie] = np.einsum("pqn,pqa->npa", H.reshape(im.size, q, -1), wsp)
-        Gloc[:, im, ie] = np.einsum("pqn,pqa->npa", G.reshape(im.size, q, -1), wsp)
+        H_sp = np.einsum("pqn,pqa->npa", H.reshape(im.size, q, -1), wsp)
+        G_sp = np.einsum("pqn,pqa->npa", G.reshape(im.size, q, -1), wsp)
+        if contract is None:
+            Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
+        else:  # replace the regular-rule contribution of these pairs
+            shape = (im.size, n_gauss)
+            G, H, _ = ring_kernels(
+                np.repeat(row_r[im], n_gauss), np.repeat(row_z[im], n_gauss), gr[ie].ravel(),
+                gz[ie].ravel(), gnr[ie].ravel(), gnz[ie].ravel(), k, n_max, n_phi_max)
+            H_sp -= np.einsum("pqn,pqa->npa", H.reshape(*shape, -1), wreg[ie])
+            G_sp -= np.einsum("pqn,pqa->npa", G.reshape(*shape, -1), wreg[ie])
+            np.add.at(Hloc, (slice(None), im[:, None], boundary.elements[ie]), H_sp)
+            qe = qv.reshape(len(orders), E, 3, -1)[:, ie]  # (K, P, 3, rhs)
+            np.add.at(Gloc, (slice(None), im), np.einsum("kpa,kpar->kpr", G_sp[orders], qe))
         c_new = np.einsum("pq,pq->p", h0.reshape(im.size, q), wsp.sum(-1))
         _, h0_reg = static_ring_kernels(
             np.broadcast_to(row_r[im, None], (im.size, n_gauss)),
@@ -498,12 +525,13 @@ class RadiationProblem:
         self.row_node = np.concatenate([np.arange(n), np.full(self.chief_r.size, -1)])
         self.incidence = incidence(boundary)
 
-    def system(self, frequency: float, n_max: int):
+    def system(self, frequency: float, n_max: int, contract=None):
         """Matrices A (N+1, rows, node), B (N+1, rows, element·3) with A p = B q, q = −ikρ0c0 v,
-        and C_static (rows,)."""
+        and C_static (rows,). With ``contract = (orders, q)`` (see :func:`integral_operators`)
+        returns A and B q (K, rows, rhs) instead, without storing B."""
         k = 2 * np.pi * frequency / self.c0
         ops = integral_operators(self.boundary, self.row_r, self.row_z, self.row_node, k, n_max,
-                                 **self.opts)
+                                 contract=contract, **self.opts)
         n = self.boundary.n_nodes
         c = ops.c_static[:n]
         if np.any(c > 1 + 1e-6) or np.any(c < -1e-6):
@@ -513,8 +541,14 @@ class RadiationProblem:
                 "(outward normal (dz/ds, -dr/ds)) and be closed (or end on the axis)")
         rows = self.row_r.size
         E3 = 3 * self.boundary.n_elements
-        A = -(self.incidence.T @ ops.H.reshape(-1, E3).T).T.reshape(n_max + 1, rows, n)
+        if contract is None:
+            A = -(self.incidence.T @ ops.H.reshape(-1, E3).T).T.reshape(n_max + 1, rows, n)
+        else:
+            A = ops.H
+            A *= -1.0
         A[:, np.arange(n), np.arange(n)] += c
+        if contract is not None:
+            return A, ops.G
         ops.H = None  # free the element-local H before the solve (memory)
         B = ops.G.reshape(n_max + 1, rows, E3)
         B *= -1.0
@@ -536,13 +570,12 @@ class RadiationProblem:
                              f"got {np.shape(velocity)}")
         k = 2 * np.pi * frequency / self.c0
         orders = np.abs(n_values)
-        A, B, _ = self.system(frequency, int(orders.max()))
         q = (-1j * k * self.rho0 * self.c0) * v.reshape(n_values.size, 3 * E, -1)
+        A, Gq = self.system(frequency, int(orders.max()), contract=(orders, q))
         p = np.empty((n_values.size, self.boundary.n_nodes, q.shape[-1]), complex)
         for i, order in enumerate(orders):  # one QR per harmonic, all right-hand sides at once
             Q, Rm = scipy.linalg.qr(A[order], mode="economic", check_finite=False)
-            p[i] = scipy.linalg.solve_triangular(Rm, Q.conj().T @ (B[order] @ q[i]),
-                                                 check_finite=False)
+            p[i] = scipy.linalg.solve_triangular(Rm, -(Q.conj().T @ Gq[i]), check_finite=False)
         Fp, Fq, wt = far_field_operators(self.boundary, k, n_values)
         F = Fp @ p + Fq.reshape(n_values.size, wt.size, 3 * E) @ q
         scale = np.pi / (self.rho0 * self.c0)
