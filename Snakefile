@@ -1,11 +1,18 @@
 # rollnoise: the study as a Snakemake workflow. Thin on purpose: config, schema, rules.
 from snakemake.utils import min_version, validate
 
+from rollnoise.config import ConfigSources, validate_config
+
 min_version("8.20")
 
 configfile: "config/config.yaml"
 
 
+# A bad config stops here, before any job, with one sentence naming file, key, allowed values;
+# snakemake's validate then fills the schema defaults.
+CONFIG_SOURCES = ConfigSources(["config/config.yaml", *workflow.overwrite_configfiles],
+                               workflow.config_settings.config)
+validate_config(config, "workflow/schemas/config.schema.yaml", CONFIG_SOURCES)
 validate(config, "workflow/schemas/config.schema.yaml")
 
 

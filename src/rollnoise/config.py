@@ -40,22 +40,167 @@ def load_yaml(path: str | os.PathLike) -> dict:
     return data
 
 
-def check_config(config: Mapping, source: str = "config") -> None:
-    """Cross-key checks of a schema-valid config; raise :class:`ConfigError` on the first."""
+def _source(source, parts) -> str:
+    return source.where(parts) if hasattr(source, "where") else str(source)
+
+
+def check_config(config: Mapping, source="config") -> None:
+    """Cross-key checks of a schema-valid config; raise :class:`ConfigError` on the first.
+
+    ``source`` is a file name or a :class:`ConfigSources` (then the file that set the key is
+    named).
+    """
     study = config["study"]
-    for model in study.get("models", ()):
+    for i, model in enumerate(study.get("models", ())):
         if model not in MODELS:
             raise ConfigError(
-                f"{source}: study.models: unknown model '{model}'; allowed: {', '.join(MODELS)}")
+                f"{_source(source, ['study', 'models', i])}: study.models[{i}] = '{model}' is "
+                f"not a model; allowed: {', '.join(MODELS)}")
+    for key in ("speeds_kmh", "campbell_speeds_kmh"):
+        for i, v in enumerate(study.get(key, ())):
+            low = 0 if key == "speeds_kmh" else -1
+            if isinstance(v, bool) or not isinstance(v, int | float) or not v > low:
+                raise ConfigError(
+                    f"{_source(source, ['study', key, i])}: study.{key}[{i}] = {v!r} is not "
+                    f"allowed; allowed: numbers {'>' if low == 0 else '>='} 0 (km/h)")
     freq = config.get("frequency", {})
     if freq and not freq["min_hz"] < freq["max_hz"]:
         raise ConfigError(
-            f"{source}: frequency.min_hz ({freq['min_hz']}) must be below frequency.max_hz "
-            f"({freq['max_hz']})")
+            f"{_source(source, ['frequency', 'min_hz'])}: frequency.min_hz ({freq['min_hz']}) "
+            f"must be below frequency.max_hz ({freq['max_hz']}); allowed: min_hz < max_hz")
+    if freq and not freq["step_hz"] > 0:
+        raise ConfigError(f"{_source(source, ['frequency', 'step_hz'])}: frequency.step_hz = "
+                          f"{freq['step_hz']} is not allowed; allowed: numbers > 0 (Hz)")
     wheels_dir = Path(config.get("wheels_dir", "config/wheels"))
-    for wheel in study["wheels"]:
+    for i, wheel in enumerate(study["wheels"]):
         if not (wheels_dir / f"{wheel}.yaml").is_file():
             have = sorted(p.stem for p in wheels_dir.glob("*.yaml"))
             raise ConfigError(
-                f"{source}: study.wheels: no profile '{wheels_dir / (wheel + '.yaml')}'; "
-                f"available: {', '.join(have) or 'none'} (add the file or fix the name)")
+                f"{_source(source, ['study', 'wheels', i])}: study.wheels[{i}] = '{wheel}' has "
+                f"no profile file {wheels_dir / (wheel + '.yaml')}; allowed: "
+                f"{', '.join(have) or 'none'} (add the file or fix the name)")
+
+def _as_path(parts) -> str:
+    """Dotted key of a JSON path: ('study', 'speeds_kmh', 1) -> 'study.speeds_kmh[1]'."""
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out or "(top level)"
+
+
+def _defines(data, parts) -> bool:
+    for p in parts:
+        if isinstance(data, Mapping) and p in data:
+            data = data[p]
+        elif isinstance(data, list) and isinstance(p, int) and p < len(data):
+            data = data[p]
+        else:
+            return False
+    return True
+
+
+class ConfigSources:
+    """The config files merged into the study config, to name the one a key came from.
+
+    Snakemake loads the Snakefile's ``configfile`` first and then every ``--configfile`` on top
+    (later files win), so the last file that defines a key is the one to fix.
+    """
+
+    def __init__(self, files=(), overrides: Mapping | None = None):
+        self.files = [_relative(f) for f in dict.fromkeys(map(str, files))]
+        self.data = {}
+        for f in self.files:
+            try:
+                self.data[f] = yaml.safe_load(Path(f).read_text()) or {}
+            except (OSError, yaml.YAMLError):
+                self.data[f] = {}
+        self.overrides = dict(overrides or {})
+
+    def __str__(self) -> str:
+        return ", ".join(self.files) or "config"
+
+    def where(self, parts) -> str:
+        """The file (or ``--config``) that sets the key at ``parts``; its parent if none does."""
+        parts = list(parts)
+        while parts:
+            if _defines(self.overrides, parts):
+                return "command line --config"
+            for f in reversed(self.files):
+                if _defines(self.data[f], parts):
+                    return f
+            parts.pop()
+        return str(self)
+
+
+def _relative(path) -> str:
+    rel = os.path.relpath(path)
+    return str(path) if rel.startswith("..") else rel
+
+
+def _schema_at(schema: Mapping, root: Mapping) -> Mapping:
+    ref = schema.get("$ref")
+    if isinstance(ref, str) and ref.startswith("#/"):
+        target = root
+        for key in ref[2:].split("/"):
+            target = target[key]
+        return {**target, **{k: v for k, v in schema.items() if k != "$ref"}}
+    return schema
+
+
+def _explain(error, root: Mapping) -> tuple[list, str]:
+    """(key path, one sentence) for a jsonschema validation error."""
+    parts = list(error.absolute_path)
+    key = _as_path(parts)
+    value = error.instance
+    schema = _schema_at(error.schema, root) if isinstance(error.schema, Mapping) else {}
+    kind = error.validator
+    arg = error.validator_value
+    desc = schema.get("description")
+    about = f" ({desc})" if isinstance(desc, str) and kind not in ("additionalProperties",
+                                                                   "required") else ""
+    if kind == "additionalProperties":
+        allowed = sorted(schema.get("properties", {}))
+        extra = sorted(set(value) - set(allowed)) if isinstance(value, Mapping) else []
+        name = extra[0] if extra else "?"
+        where = f"{key}." if parts else ""
+        return parts + [name], (f"{where}{name}: unknown key; allowed keys"
+                                f"{' in ' + key if parts else ''}: {', '.join(allowed)}")
+    if kind == "required":
+        missing = [k for k in arg if not isinstance(value, Mapping) or k not in value]
+        name = missing[0] if missing else "?"
+        return parts, (f"{key + '.' if parts else ''}{name}: required key is missing; give it "
+                       f"(required in {key}: {', '.join(arg)})")
+    if kind == "type":
+        types = arg if isinstance(arg, list) else [arg]
+        return parts, (f"{key} = {value!r} has the wrong type; allowed: "
+                       f"{' or '.join(types)}{about}")
+    if kind == "enum":
+        return parts, f"{key} = {value!r} is not allowed; allowed: {', '.join(map(str, arg))}"
+    bounds = {"exclusiveMinimum": "> {}", "minimum": ">= {}", "exclusiveMaximum": "< {}",
+              "maximum": "<= {}"}
+    if kind in bounds:
+        allowed = [bounds[k].format(schema[k]) for k in bounds if k in schema]
+        return parts, f"{key} = {value!r} is out of range; allowed: {' and '.join(allowed)}{about}"
+    if kind == "minItems":
+        return parts, f"{key} is empty; give at least {arg} item(s){about}"
+    if kind == "uniqueItems":
+        return parts, f"{key} = {value!r} has repeated items; allowed: each value once{about}"
+    if kind == "pattern":
+        return parts, f"{key} = {value!r} is not allowed; allowed: names matching {arg}{about}"
+    return parts, f"{key}: {error.message}{about}"
+
+
+def validate_config(config: Mapping, schema_path: str | os.PathLike,
+                    sources: ConfigSources | None = None) -> None:
+    """Check ``config`` against the JSON schema; raise :class:`ConfigError` with one sentence
+    naming the config file, the key and the allowed values for the first problem found."""
+    import jsonschema
+
+    schema = load_yaml(schema_path)
+    validator = jsonschema.Draft202012Validator(schema)
+    error = jsonschema.exceptions.best_match(validator.iter_errors(dict(config)))
+    if error is None:
+        return
+    parts, sentence = _explain(error, schema)
+    where = sources.where(parts) if sources is not None else "config"
+    raise ConfigError(f"{where}: {sentence}")

@@ -9,9 +9,8 @@ SRC = "src/rollnoise"
 WHEELS = config["study"]["wheels"]
 RESULTS = config.get("results_dir", "results")
 
-CONFIG_SOURCE = ", ".join(map(str, workflow.overwrite_configfiles or ["config/config.yaml"]))
-check_config(config, source=CONFIG_SOURCE)
-check_track_stage_config(config, source=CONFIG_SOURCE)
+check_config(config, source=CONFIG_SOURCES)  # CONFIG_SOURCES: Snakefile
+check_track_stage_config(config, source=str(CONFIG_SOURCES))
 
 
 def cfg(*keys):
