@@ -2,6 +2,7 @@
 # and the list of final outputs of the study.
 import os
 
+from rollnoise.codedeps import module_closure
 from rollnoise.config import check_config
 from rollnoise.stage_checks import check_track_stage_config
 
@@ -19,8 +20,10 @@ def cfg(*keys):
 
 
 def code(*modules):
-    """Library modules a rule imports (transitively), as inputs: editing one reruns the rule."""
-    return [f"{SRC}/{m}.py" for m in (*modules, "datasets", "__init__")]
+    """Library modules a rule uses, closed over their imports (rollnoise.codedeps), as inputs:
+    editing any module the rule reaches reruns it. List only the modules the script imports
+    directly (datasets is always included: scripts write with it)."""
+    return [f"{SRC}/{m}.py" for m in module_closure((*modules, "datasets"), SRC)]
 
 
 def wheel_file(wildcards):

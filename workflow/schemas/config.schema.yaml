@@ -21,6 +21,13 @@ $defs:
 properties:
   results_dir: {type: string, default: results, description: folder of generated results}
   wheels_dir: {type: string, default: config/wheels, description: folder of wheel profile files}
+  studies_dir: {type: string, default: config/studies, description: "folder of parameter-study tables ({name}.tsv)"}
+  studies:
+    type: array
+    uniqueItems: true
+    default: []
+    items: {type: string, pattern: "^[A-Za-z0-9_-]+$"}
+    description: "parameter studies ({studies_dir}/{name}.tsv) that rule all also builds"
   study:
     type: object
     additionalProperties: false

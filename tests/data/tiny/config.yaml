@@ -1,0 +1,35 @@
+# Tiny study for the workflow tests: merged over config/config.yaml (snakemake --configfile
+# tests/data/tiny/config.yaml); one coarse wheel, two speeds, two models, |n| <= 2, a narrow
+# frequency range at a coarse step. Every stage runs in seconds; the numbers are not physical
+# results.
+study:
+  name: tiny
+  wheels: [straight_web]
+  models: [nonrotating, eulerian]
+  speeds_kmh: [100, 200]
+  campbell_speeds_kmh: [0, 100, 200]
+
+wheels_dir: tests/data/tiny/wheels
+studies_dir: tests/data/tiny/studies
+
+frequency:
+  min_hz: 100.0
+  max_hz: 2000.0
+  step_hz: 5.0
+
+mesh:
+  max_size: 0.04
+
+harmonics:
+  max: 2
+
+modes:
+  fmax_hz: 3000.0
+
+contact:
+  filter:
+    method: dprs
+    lateral_correlation: fully_correlated
+    correlation_length: null
+    grid: 41
+    band_samples: 8

@@ -1,0 +1,209 @@
+"""Exact reruns (issue 8, item 3): after one change, a dry run with every rerun trigger
+schedules exactly the jobs the change feeds. The tiny study is built once in a temporary copy
+of the repository; each case then changes one thing (an extra config file on top of the tiny
+one, or an edited library file, restored afterwards) and inspects the scheduled jobs.
+
+Cases that need a stage not yet in the workflow check the stages present (the rule names of
+the absent stages simply never appear) and are extended as stages land.
+"""
+
+from __future__ import annotations
+
+import modulefinder
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from workflow_helpers import TINY, dry_run
+
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
+
+# stage rules upstream of the track-side of the chain: a roughness or pad change must not
+# schedule any of them
+WHEEL_STAGES = {"mesh", "matrices", "modes", "campbell", "mobility"}
+
+
+@pytest.fixture(scope="module")
+def repo(tiny_study):
+    repo, _ = tiny_study
+    assert dry_run(repo, "--configfile", TINY) == [], "a finished study must be up to date"
+    return repo
+
+
+def _with_change(repo: Path, name: str, change: dict) -> list:
+    extra = repo / f"change_{name}.yaml"
+    extra.write_text(yaml.safe_dump(change))
+    return dry_run(repo, "--configfile", TINY, extra.name)
+
+
+def _rules(jobs) -> set[str]:
+    return {j.rule for j in jobs}
+
+
+def _is_figure(job) -> bool:
+    return all("/figures/" in p for p in job.output)
+
+
+def _tiny():
+    return yaml.safe_load((Path(__file__).parent / "data/tiny/config.yaml").read_text())
+
+
+def test_roughness_change_schedules_no_wheel_stage(repo):
+    jobs = _with_change(repo, "roughness", {"roughness": {"extrapolation": "slope"}})
+    rules = _rules(jobs)
+    assert "roughness" in rules
+    assert not rules & WHEEL_STAGES, rules
+    assert not rules & {"track", "contact_filter", "table_track"}, rules
+    # everything scheduled is the roughness itself or downstream of it
+    allowed = {"roughness", "response", "swl"}
+    assert all(j.rule in allowed or _is_figure(j) or "/tables/" in j.output[0] for j in jobs)
+
+
+def test_pad_stiffness_schedules_track_and_downstream_only(repo):
+    track = _tiny().get("track", {})
+    vertical = {**track.get("vertical", {}), "pad_stiffness": 1.0e+8}
+    jobs = _with_change(repo, "pad", {"track": {**track, "vertical": vertical}})
+    rules = _rules(jobs)
+    assert {"track", "table_track"} <= rules
+    assert not rules & WHEEL_STAGES, rules
+    assert not rules & {"roughness", "contact_filter"}, rules
+    allowed = {"track", "table_track", "response", "swl"}
+    assert all(j.rule in allowed or _is_figure(j) or "/tables/" in j.output[0] for j in jobs)
+
+
+def test_added_speed_schedules_only_that_speed(repo):
+    study = _tiny()["study"]
+    speeds = sorted({*study["speeds_kmh"], 150})
+    jobs = _with_change(repo, "speed", {"study": {**study, "speeds_kmh": speeds}})
+    rules = _rules(jobs)
+    assert not rules & {"mesh", "matrices", "modes", "campbell"}, rules
+    per_speed = [j for j in jobs if "speed" in j.wildcards]
+    assert {j.wildcards["speed"] for j in per_speed} <= {"150"}, per_speed
+    if "mobility" in {r for r in _all_rules(repo)}:
+        assert any(j.rule == "mobility" for j in per_speed)
+    # the rest: aggregations over speeds (track's contact mobilities per speed, tables, figures)
+    others = [j for j in jobs if "speed" not in j.wildcards]
+    assert all(j.rule in {"track", "swl"} or _is_figure(j) or "/tables/" in j.output[0]
+               or "wheel" in j.wildcards for j in others), others
+    assert not any(j.rule in WHEEL_STAGES for j in others)
+
+
+def test_material_change_schedules_everything_from_matrices(repo):
+    material = {**yaml.safe_load((repo / "config/config.yaml").read_text())["material"],
+                "density": 7800.0}
+    jobs = _with_change(repo, "material", {"material": material})
+    rules = _rules(jobs)
+    assert "mesh" not in rules
+    present = _all_rules(repo)
+    downstream = {"matrices", "modes", "campbell", "mobility", "response", "swl"} & present
+    assert downstream <= rules, downstream - rules
+    assert not rules & {"roughness"}, rules
+
+
+# --- code edits: the rules a module edit reruns are those whose script imports it ----------
+
+def _rule_scripts(repo: Path) -> dict[str, Path]:
+    """rule name -> script file, read from the rule files (``use rule A as B`` inherits)."""
+    scripts, aliases = {}, {}
+    for smk in sorted((repo / "workflow/rules").glob("*.smk")):
+        text = smk.read_text()
+        for block in re.split(r"^(?=rule |use rule )", text, flags=re.MULTILINE):
+            head = re.match(r"rule (\w+):", block)
+            alias = re.match(r"use rule (\w+) as (\w+)", block)
+            script = re.search(r"script:\s*\n\s*[\"']([^\"']+)[\"']", block)
+            if head and script:
+                scripts[head.group(1)] = (smk.parent / script.group(1)).resolve()
+            elif alias:
+                aliases[alias.group(2)] = alias.group(1)
+    scripts.update({b: scripts[a] for b, a in aliases.items() if a in scripts})
+    return scripts
+
+
+def _all_rules(repo: Path) -> set[str]:
+    return set(_rule_scripts(repo))
+
+
+def _loaded_modules(repo: Path, scripts: dict[str, Path]) -> dict[str, tuple[set, set]]:
+    """rule -> (eager, reachable) rollnoise modules of its script, from two independent
+    references: ``eager`` is what Python's import machinery loads when the script's imports run
+    (``sys.modules`` afterwards, one fresh interpreter per script); ``reachable`` adds imports
+    inside functions, found by the standard library's bytecode scanner ``modulefinder``."""
+    code = ("import ast, importlib, sys\n"
+            "tree = ast.parse(open(sys.argv[1]).read())\n"
+            "for node in tree.body:\n"
+            "    if isinstance(node, (ast.Import, ast.ImportFrom)):\n"
+            "        exec(compile(ast.Module([node], []), sys.argv[1], 'exec'), {})\n"
+            "print(' '.join(m.split('.')[1] for m in sys.modules if m.startswith('rollnoise.')))")
+    env = {"PYTHONPATH": str(repo / "src"), "MPLBACKEND": "Agg"}
+    procs = {rule: subprocess.Popen([sys.executable, "-c", code, str(script)], cwd=repo,
+                                    env=env, stdout=subprocess.PIPE, text=True)
+             for rule, script in scripts.items()}
+    out = {}
+    for rule, proc in procs.items():
+        eager = set(proc.communicate()[0].split())
+        assert proc.returncode == 0, rule
+        finder = modulefinder.ModuleFinder(path=[str(repo / "src")])
+        finder.run_script(str(scripts[rule]))
+        reachable = {m.split(".")[1] for m in finder.modules if m.startswith("rollnoise.")}
+        out[rule] = (eager, reachable | eager)
+    return out
+
+
+@pytest.fixture(scope="module")
+def declared(repo):
+    """rule -> its input files, for every job of the tiny study (forced dry run)."""
+    return {j.rule: set(j.input) for j in dry_run(repo, "--configfile", TINY, "--forceall")}
+
+
+@pytest.fixture(scope="module")
+def loaded(repo, declared):
+    scripts = _rule_scripts(repo)
+    return _loaded_modules(repo, {rule: scripts[rule] for rule in declared})
+
+
+def _edit_and_dry_run(repo: Path, module: str):
+    path = repo / "src/rollnoise" / f"{module}.py"
+    original = path.read_bytes()
+    try:
+        path.write_bytes(original + b"\n# an edit that changes the file's content\n")
+        return dry_run(repo, "--configfile", TINY)
+    finally:
+        path.write_bytes(original)
+
+
+@pytest.mark.parametrize("module", ["bands", "contact", "geometry", "fe"])
+def test_module_edit_reruns_exactly_the_rules_that_import_it(repo, declared, loaded, module):
+    if not (repo / "src/rollnoise" / f"{module}.py").is_file():
+        pytest.skip(f"rollnoise.{module} not in this tree yet")
+    target = f"src/rollnoise/{module}.py"
+    declaring = {rule for rule, inputs in declared.items() if target in inputs}
+    eager_users = {rule for rule, (eager, _) in loaded.items() if module in eager}
+    any_users = {rule for rule, (_, reachable) in loaded.items() if module in reachable}
+    assert eager_users, f"no rule of the tiny study uses rollnoise.{module}?"
+    # every rule that loads the module declares it; none declares it without reaching it
+    assert eager_users <= declaring, eager_users - declaring
+    assert declaring <= any_users, declaring - any_users
+    jobs = _edit_and_dry_run(repo, module)
+    assert {j.rule for j in jobs if target in j.input} == declaring
+    # everything else scheduled is downstream of a job that uses the module
+    assert all("updated by another job" in j.reason for j in jobs if target not in j.input)
+
+
+def test_every_script_rule_declares_datasets(declared, loaded):
+    """datasets (NetCDF writing) is declared by every rule: a deliberate over-approximation for
+    the few rules that write only CSV or PNG (an edit of the file format reruns the study)."""
+    assert {rule for rule, (eager, _) in loaded.items() if "datasets" in eager} <= \
+        {rule for rule, inputs in declared.items() if "src/rollnoise/datasets.py" in inputs}
+
+
+@pytest.mark.parametrize("module", ["plots", "plots_track"])
+def test_plotting_edit_reruns_only_figures(repo, module):
+    if not (repo / "src/rollnoise" / f"{module}.py").is_file():
+        pytest.skip(f"rollnoise.{module} not in this tree yet")
+    jobs = _edit_and_dry_run(repo, module)
+    assert jobs, f"editing rollnoise.{module} must rerun its figures"
+    assert all(_is_figure(j) for j in jobs), [j.rule for j in jobs if not _is_figure(j)]
