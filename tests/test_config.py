@@ -1,0 +1,114 @@
+"""A bad config stops before any job with one sentence naming the file, the key and the
+allowed values (issue 10, first bullet): rollnoise.config directly, then `snakemake -n` on a
+repository copy."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+from workflow_helpers import ROOT, TINY, copy_repo, snakemake
+
+from rollnoise.config import ConfigError, ConfigSources, check_config, validate_config
+
+SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
+
+# (name, change merged over the tiny config, key named in the message, allowed values named)
+BAD = [
+    ("unknown_key", {"frequency": {"maxhz": 3000.0}}, "frequency.maxhz", "max_hz"),
+    ("unknown_top_key", {"speeds_kmh": [100]}, "speeds_kmh", "study"),
+    ("wrong_type", {"harmonics": {"max": "two"}}, "harmonics.max", "integer"),
+    ("zero_speed", {"study": {"speeds_kmh": [0, 100]}}, "study.speeds_kmh[0]", "> 0"),
+    ("negative_speed", {"study": {"speeds_kmh": [100, -50]}}, "study.speeds_kmh[1]", "> 0"),
+    ("fmin_above_fmax", {"frequency": {"min_hz": 3000.0}}, "frequency.min_hz", "min_hz < max_hz"),
+    ("zero_step", {"frequency": {"step_hz": 0.0}}, "frequency.step_hz", "> 0"),
+    ("damping_one", {"damping": {"n1": 1.0}}, "damping.n1", "< 1"),
+    ("damping_negative", {"damping": {"n0": -0.01}}, "damping.n0", ">= 0"),
+    ("negative_harmonics", {"harmonics": {"max": -1}}, "harmonics.max", ">= 0"),
+    ("missing_wheel", {"study": {"wheels": ["no_such_wheel"]}}, "study.wheels[0]",
+     "straight_web"),
+    ("unknown_model", {"study": {"models": ["eulerian", "lagrangian"]}}, "study.models[1]",
+     "moving_load_rotating_frame"),
+]
+
+
+def _merge(base: dict, change: dict) -> dict:
+    out = copy.deepcopy(base)
+    for key, value in change.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _tiny_config() -> dict:
+    base = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    return _merge(base, yaml.safe_load((ROOT / TINY).read_text()))
+
+
+def _check(config, sources):
+    validate_config(config, SCHEMA, sources)
+    check_config(config, sources)
+
+
+@pytest.mark.parametrize(("name", "change", "key", "allowed"), BAD, ids=[b[0] for b in BAD])
+def test_check_names_file_key_and_allowed(tmp_path, monkeypatch, name, change, key, allowed):
+    monkeypatch.chdir(ROOT)
+    bad = tmp_path / f"{name}.yaml"
+    bad.write_text(yaml.safe_dump(change))
+    config = _merge(_tiny_config(), change)
+    sources = ConfigSources(["config/config.yaml", TINY, bad])
+    with pytest.raises(ConfigError) as err:
+        _check(config, sources)
+    message = str(err.value)
+    assert message.startswith(f"{bad}: "), message  # the file that set the bad value
+    assert key in message and allowed in message, message
+    assert "\n" not in message
+
+
+def test_valid_configs_pass(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    for files in (["config/config.yaml"], ["config/config.yaml", TINY],
+                  ["config/config.yaml", "config/quick.yaml"]):
+        config = {}
+        for f in files:
+            config = _merge(config, yaml.safe_load(Path(f).read_text()))
+        _check(config, ConfigSources(files))
+
+
+def test_sources_name_the_last_file_that_sets_a_key(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "a.yaml").write_text("x: {y: 1, z: 2}\n")
+    (tmp_path / "b.yaml").write_text("x: {y: 3}\n")
+    sources = ConfigSources([tmp_path / "a.yaml", tmp_path / "b.yaml"], {"w": 1})
+    assert sources.where(["x", "y"]) == "b.yaml"
+    assert sources.where(["x", "z"]) == "a.yaml"
+    assert sources.where(["x", "q"]) == "b.yaml"   # parent set last in b
+    assert sources.where(["w"]) == "command line --config"
+
+
+# --- the same through snakemake: one message, no job, no results --------------------------
+
+@pytest.fixture(scope="module")
+def repo(tmp_path_factory):
+    return copy_repo(tmp_path_factory.mktemp("config_repo"))
+
+
+@pytest.mark.workflow
+@pytest.mark.parametrize(("name", "change", "key", "allowed"),
+                         [BAD[0], BAD[2], BAD[3], BAD[5], BAD[10], BAD[11]],
+                         ids=[BAD[i][0] for i in (0, 2, 3, 5, 10, 11)])
+def test_snakemake_stops_before_any_job(repo, name, change, key, allowed):
+    bad = repo / f"{name}.yaml"
+    bad.write_text(yaml.safe_dump(change))
+    proc = snakemake(repo, "-n", "--configfile", TINY, bad.name, check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    lines = [line for line in text.splitlines() if key in line]
+    assert len(lines) == 1, text           # one message ...
+    assert lines[0].startswith(f"{bad.name}: ") and allowed in lines[0], lines[0]
+    assert "Building DAG" not in text and "rule " not in text, text   # ... before any job
+    assert not (repo / "results").exists() and not (repo / "logs").exists()
