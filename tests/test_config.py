@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 import yaml
-from workflow_helpers import ROOT, TINY, copy_repo, snakemake
 
 from rollnoise.config import ConfigError, ConfigSources, check_config, validate_config
+from workflow_helpers import ROOT, TINY, copy_repo, snakemake
 
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
 
