@@ -21,8 +21,10 @@ include: "workflow/rules/mesh.smk"
 include: "workflow/rules/matrices.smk"
 include: "workflow/rules/modes.smk"
 include: "workflow/rules/track.smk"
+include: "workflow/rules/studies.smk"
 
 
 rule all:
     input:
         all_outputs(),
+        study_outputs(),

@@ -14,6 +14,10 @@ check_config(config, source=CONFIG_SOURCES)  # CONFIG_SOURCES: Snakefile
 check_track_stage_config(config, source=str(CONFIG_SOURCES))
 
 
+wildcard_constraints:
+    wheel="[A-Za-z0-9_-]+",  # a wheel name is one path component (keeps rules unambiguous)
+
+
 def cfg(*keys):
     """The slice of config named by top-level keys: a rule's params, so a change reruns it."""
     return {key: config[key] for key in keys}

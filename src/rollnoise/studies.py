@@ -1,0 +1,279 @@
+"""Parameter studies: a table of variants (one row each) over dotted config keys.
+
+A study file ``{studies_dir}/{name}.tsv`` is tab-separated with a ``variant`` column (the
+variant's name, its results folder ``results/studies/{name}/{variant}/``) and one column per
+changed value, named by its dotted key:
+
+- a config key, e.g. ``track.vertical.pad_stiffness`` (must exist in the study config);
+- a wheel-profile value, ``wheel.{wheel}.{key...}``, e.g.
+  ``wheel.straight_web.dimensions.web_thickness`` overrides ``dimensions.web_thickness`` of
+  ``{wheels_dir}/straight_web.yaml`` (any dimension of the profile's kind may be given).
+
+Each row's values replace the base values; everything a variant does not change is shared
+with the main study. :func:`load_study` checks the table (one clear :class:`ConfigError` for a
+missing ``variant`` column, duplicate or unsafe variant names, unknown keys, or a cell of the
+wrong type) before any job runs.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import dataclasses
+import os
+import re
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from rollnoise.config import ConfigError, load_yaml
+
+WHEEL_PREFIX = "wheel."
+_NAME = re.compile(r"^[A-Za-z0-9_.+-]+$")
+
+
+@dataclasses.dataclass(frozen=True)
+class Study:
+    """A loaded study: its name, file and the overrides of each variant (dotted key -> value,
+    in table order)."""
+
+    name: str
+    path: str
+    variants: dict[str, dict[str, object]]
+    changed: dict[str, dict[str, object]]
+
+    def changes(self, variant: str) -> dict[str, object]:
+        """The overrides of ``variant`` that change the base study: config values that differ,
+        and profile values that change the wheel's outline (a variant equal to the base study
+        shares every result with it)."""
+        return self.changed[variant]
+
+    @property
+    def keys(self) -> list[str]:
+        return list(next(iter(self.variants.values())))
+
+    def table(self) -> pd.DataFrame:
+        return pd.DataFrame([{"variant": v, **o} for v, o in self.variants.items()])
+
+
+def _lookup(data, parts):
+    for p in parts:
+        if not isinstance(data, Mapping) or p not in data:
+            raise KeyError(p)
+        data = data[p]
+    return data
+
+
+def _dimension_names(kind: str) -> set[str]:
+    from rollnoise import geometry
+
+    cls = geometry.WheelsetDimensions if kind == "wheelset" else geometry.WheelDimensions
+    return {f.name for f in dataclasses.fields(cls)}
+
+
+def _base_value(key: str, config: Mapping, wheels_dir: Path, where: str):
+    """The value a dotted ``key`` replaces (``None`` when a profile dimension is defaulted);
+    :class:`ConfigError` naming the allowed keys if it names nothing."""
+    if key.startswith(WHEEL_PREFIX):
+        wheel, _, rest = key[len(WHEEL_PREFIX):].partition(".")
+        profile_path = wheels_dir / f"{wheel}.yaml"
+        if not wheel or not profile_path.is_file():
+            have = ", ".join(sorted(p.stem for p in wheels_dir.glob("*.yaml")))
+            raise ConfigError(f"{where}: column '{key}': no wheel profile {profile_path}; "
+                              f"allowed: wheel.{{{have}}}.<profile key>")
+        profile = load_yaml(profile_path)
+        parts = rest.split(".") if rest else []
+        if len(parts) == 2 and parts[0] == "dimensions" and profile.get("kind") != "polygon":
+            names = _dimension_names(profile.get("kind"))
+            if parts[1] not in names:
+                raise ConfigError(f"{where}: column '{key}': unknown dimension '{parts[1]}' "
+                                  f"of {profile_path}; allowed: {', '.join(sorted(names))}")
+            return (profile.get("dimensions") or {}).get(parts[1])
+        try:
+            return _lookup(profile, parts)
+        except KeyError:
+            raise ConfigError(f"{where}: column '{key}': {profile_path} has no key '{rest}'; "
+                              f"allowed: dimensions.<name> or a top-level key of the "
+                              f"profile ({', '.join(sorted(profile))})") from None
+    parts = key.split(".")
+    try:
+        value = _lookup(config, parts)
+    except KeyError as missing:
+        parent = _lookup(config, parts[: parts.index(missing.args[0])])
+        allowed = ", ".join(sorted(parent)) if isinstance(parent, Mapping) else "none"
+        raise ConfigError(f"{where}: column '{key}': unknown config key '{missing.args[0]}'; "
+                          f"allowed at {'.'.join(parts[:parts.index(missing.args[0])]) or 'top'}"
+                          f" level: {allowed} (or wheel.<wheel>.<profile key>)") from None
+    if isinstance(value, Mapping):
+        raise ConfigError(f"{where}: column '{key}' names a whole section; allowed: a single "
+                          f"value inside it ({', '.join(sorted(value))})")
+    return value
+
+
+def _parse_cell(text: str, base, where: str, key: str):
+    """A cell as the type of the value it replaces (numbers stay numbers)."""
+    if isinstance(base, bool):
+        if text.lower() in ("true", "false"):
+            return text.lower() == "true"
+        raise ConfigError(f"{where}: column '{key}': '{text}' is not allowed; allowed: true, "
+                          "false")
+    if base is None or isinstance(base, int | float):
+        try:
+            value = int(text) if isinstance(base, int) and re.fullmatch(r"-?\d+", text) \
+                else float(text)
+        except ValueError:
+            raise ConfigError(f"{where}: column '{key}': '{text}' is not a number; allowed: "
+                              "numbers (e.g. 2.5e+8)") from None
+        if not np.isfinite(value):
+            raise ConfigError(f"{where}: column '{key}': '{text}' is not allowed; allowed: "
+                              "finite numbers")
+        return value
+    if isinstance(base, list):
+        raise ConfigError(f"{where}: column '{key}' names a list; allowed: single values")
+    return text
+
+
+def load_study(path: str | os.PathLike, config: Mapping,
+               wheels_dir: str | os.PathLike = "config/wheels") -> Study:
+    """Read and check a study table; see the module docstring."""
+    path, wheels_dir = Path(path), Path(wheels_dir)
+    try:
+        with open(path, newline="") as fh:
+            rows = [r for r in csv.reader(fh, delimiter="\t")
+                    if r and not r[0].lstrip().startswith("#")]
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: study file not found") from None
+    if not rows or rows[0][0].strip() != "variant":
+        raise ConfigError(f"{path}: the first column must be 'variant' (tab-separated; one row "
+                          "a variant, the other columns dotted config keys)")
+    header = [h.strip() for h in rows[0]]
+    if len(header) < 2 or len(rows) < 2:
+        raise ConfigError(f"{path}: needs at least one dotted-key column and one variant row")
+    if len(set(header)) != len(header):
+        dup = sorted({h for h in header if header.count(h) > 1})
+        raise ConfigError(f"{path}: column(s) {', '.join(dup)} appear twice; allowed: each "
+                          "key once")
+    base = {key: _base_value(key, config, wheels_dir, str(path)) for key in header[1:]}
+    variants: dict[str, dict] = {}
+    for line, row in enumerate(rows[1:], start=2):
+        where = f"{path}, line {line}"
+        cells = [c.strip() for c in row]
+        if len(cells) != len(header):
+            raise ConfigError(f"{where}: {len(cells)} cells for {len(header)} columns; allowed:"
+                              " one cell per column (tab-separated)")
+        name = cells[0]
+        if not _NAME.match(name):
+            raise ConfigError(f"{where}: variant name '{name}' is not allowed; allowed: "
+                              "letters, digits and _ . + - (it names a folder)")
+        if name in variants:
+            raise ConfigError(f"{where}: duplicate variant name '{name}'; allowed: each "
+                              "variant name once")
+        variants[name] = {key: _parse_cell(cell, base[key], where, key)
+                          for key, cell in zip(header[1:], cells[1:], strict=True)}
+    changed = {v: _changes(o, base, wheels_dir, f"{path}, variant {v}")
+               for v, o in variants.items()}
+    return Study(path.stem, str(path), variants, changed)
+
+
+def _same_profile(a, b) -> bool:
+    return (a.name == b.name and a.edge_tags == b.edge_tags
+            and a.clamped_edges == b.clamped_edges and np.array_equal(a.vertices, b.vertices)
+            and a.contact_point == b.contact_point and a.web_centre_point == b.web_centre_point)
+
+
+def _changes(overrides: Mapping, base: Mapping, wheels_dir: Path, where: str) -> dict:
+    from rollnoise.geometry import profile_from_mapping
+
+    out = {k: v for k, v in overrides.items() if not k.startswith(WHEEL_PREFIX) and v != base[k]}
+    wheels = {k[len(WHEEL_PREFIX):].split(".")[0] for k in overrides if k.startswith(WHEEL_PREFIX)}
+    for wheel in sorted(wheels):
+        path = wheels_dir / f"{wheel}.yaml"
+        profile = load_yaml(path)
+        new = merge_profile(profile, profile_overrides(overrides, wheel))
+        if not _same_profile(profile_from_mapping(profile, str(path), wheel),
+                             profile_from_mapping(new, f"{where} ({path})", wheel)):
+            out.update({k: v for k, v in overrides.items()
+                        if k.startswith(f"{WHEEL_PREFIX}{wheel}.")})
+    return out
+
+
+def _set(data: dict, parts: list[str], value) -> None:
+    for p in parts[:-1]:
+        data = data.setdefault(p, {})
+    data[parts[-1]] = value
+
+
+def variant_config(config: Mapping, overrides: Mapping) -> dict:
+    """The study config with a variant's config-key overrides applied (profile keys ignored)."""
+    out = copy.deepcopy(dict(config))
+    for key, value in overrides.items():
+        if not key.startswith(WHEEL_PREFIX):
+            _set(out, key.split("."), value)
+    return out
+
+
+def profile_overrides(overrides: Mapping, wheel: str) -> dict:
+    """The nested profile mapping a variant overrides for ``wheel`` (empty: profile as is)."""
+    out: dict = {}
+    prefix = f"{WHEEL_PREFIX}{wheel}."
+    for key, value in overrides.items():
+        if key.startswith(prefix):
+            _set(out, key[len(prefix):].split("."), value)
+    return out
+
+
+def merge_profile(profile: Mapping, overrides: Mapping) -> dict:
+    """``profile`` with the nested ``overrides`` written over it."""
+    out = copy.deepcopy(dict(profile))
+    for key, value in overrides.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge_profile(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def touches(overrides_by_variant: Mapping[str, Mapping], keys: list[str], wheel=None) -> bool:
+    """Whether a study changes any config key under one of the dotted prefixes ``keys``
+    (``"wheel"``: a profile value of ``wheel``)."""
+    for overrides in overrides_by_variant.values():
+        for key in overrides:
+            for k in keys:
+                if k == "wheel":
+                    if wheel is not None and key.startswith(f"{WHEEL_PREFIX}{wheel}."):
+                        return True
+                elif key == k or key.startswith(k + "."):
+                    return True
+    return False
+
+
+# --- comparison tables (the figure is rollnoise.plots_studies) ------------------------------
+
+def compare_track(tracks: Mapping[str, xr.Dataset]) -> pd.DataFrame:
+    """Rail point mobility magnitudes (vertical, lateral) per variant and frequency."""
+    frames = []
+    for variant, ds in tracks.items():
+        frames.append(pd.DataFrame({
+            "variant": variant,
+            "frequency_hz": ds["frequency_plot"].values,
+            "vertical_mobility_abs": np.abs(ds["vertical_plot"].values),
+            "lateral_mobility_abs": np.abs(ds["lateral_plot"].values),
+        }))
+    return pd.concat(frames, ignore_index=True)
+
+
+def compare_modes(modes: Mapping[tuple[str, str], xr.Dataset]) -> pd.DataFrame:
+    """Non-rotating natural frequencies below fmax per variant, wheel, harmonic n and mode."""
+    frames = []
+    for (variant, wheel), ds in modes.items():
+        df = ds["f0"].to_dataframe().reset_index()
+        keep = ds["below_fmax"].values.ravel().astype(bool) if "below_fmax" in ds else \
+            np.ones(len(df), bool)
+        df = df[keep].rename(columns={"f0": "f0_hz"})
+        df.insert(0, "wheel", wheel)
+        df.insert(0, "variant", variant)
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)

@@ -1,0 +1,41 @@
+"""Between-workflow cache (issue 8, item 4): a second checkout takes the expensive results of
+the first from Snakemake's output cache instead of recomputing them."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from workflow_helpers import TINY, copy_repo, snakemake
+
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
+
+
+def _cached_rules(repo):
+    text = "\n".join(p.read_text() for p in (repo / "workflow/rules").glob("*.smk"))
+    return set(re.findall(r"^rule (\w+):(?:\n(?!rule ).*)*?\n\s+cache: True", text, re.M))
+
+
+def test_second_checkout_reuses_cached_results(tmp_path):
+    first = copy_repo(tmp_path / "first")
+    cached = _cached_rules(first) & {"matrices", "modes"}
+    if cached != {"matrices", "modes"}:
+        pytest.skip("needs the cached matrices and modes rules")
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    target = "results/straight_web/modes.nc"
+    args = ("-c2", "--configfile", TINY, "--cache", target)
+    snakemake(first, *args, SNAKEMAKE_OUTPUT_CACHE=str(cache))
+    assert any(cache.iterdir()), "the first run must store its cached outputs"
+
+    second = copy_repo(tmp_path / "second")
+    proc = snakemake(second, *args, SNAKEMAKE_OUTPUT_CACHE=str(cache))
+    for rule, path in (("matrices", "results/straight_web/matrices.nc"), ("modes", target)):
+        # the provenance attribute `created` makes a recomputed file differ: same bytes means
+        # the file was copied from the cache, and the rule's script (which writes the log) did
+        # not run
+        assert (second / path).read_bytes() == (first / path).read_bytes(), rule
+        assert (first / f"logs/{rule}/straight_web.log").read_text()
+        log = second / f"logs/{rule}/straight_web.log"
+        assert not log.exists() or not log.read_text(), rule   # snakemake may touch it
+    assert "cache" in (proc.stdout + proc.stderr).lower()

@@ -1,0 +1,256 @@
+# Parameter studies: {studies_dir}/{study}.tsv, one row a variant, columns dotted config keys
+# (rollnoise.studies). A variant recomputes only the stages its changed keys feed, under
+# results/studies/{study}/{variant}/; every other stage is taken from the main study's results
+# (a variant equal to the main study shares all of them). The stage rules are reused with
+# `use rule ... with:` (same script, code inputs and cache flag; variant inputs, params, output).
+import glob
+
+from snakemake.utils import Paramspace
+
+from rollnoise import studies as rollnoise_studies
+from rollnoise.config import ConfigError, validate_config
+
+STUDIES_DIR = config.get("studies_dir", "config/studies")
+STUDY_NAME = r"[A-Za-z0-9_-]+"
+VARIANT_NAME = r"[A-Za-z0-9_.+-]+"
+
+
+def _load_studies():
+    loaded = {}
+    for path in sorted(glob.glob(f"{STUDIES_DIR}/*.tsv")):
+        study = rollnoise_studies.load_study(path, config, config.get("wheels_dir",
+                                                                      "config/wheels"))
+        for variant, overrides in study.variants.items():
+            try:  # a variant's values obey the same schema and cross-key checks
+                variant_config = rollnoise_studies.variant_config(config, overrides)
+                validate_config(variant_config, "workflow/schemas/config.schema.yaml")
+                check_config(variant_config)
+            except ConfigError as exc:
+                raise ConfigError(f"{path}, variant {variant}: "
+                                  f"{str(exc).split(': ', 1)[-1]}") from None
+        loaded[study.name] = study
+    for i, name in enumerate(config.get("studies", [])):
+        if name not in loaded:
+            raise ConfigError(f"{CONFIG_SOURCES.where(['studies', i])}: studies[{i}] = "
+                              f"'{name}' has no table {STUDIES_DIR}/{name}.tsv; allowed: "
+                              f"{', '.join(loaded) or 'none'}")
+    return loaded
+
+
+STUDIES = _load_studies()
+# Paramspace holds each study table; its rows are the variants (folder = the variant column)
+STUDY_SPACES = {name: Paramspace(study.table()) for name, study in STUDIES.items()}
+
+# stage -> (dotted config keys its params read, upstream stages). "wheel": a profile value.
+STUDY_STAGES = {
+    "profile": (["wheel"], []),
+    "mesh": (["mesh"], ["profile"]),
+    "matrices": (["material"], ["mesh"]),
+    "modes": (["harmonics", "modes"], ["mesh", "matrices"]),
+    "track": (["track", "contact", "material", "frequency", "study.speeds_kmh"], []),
+}
+STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
+               "matrices": "{wheel}/matrices.nc", "modes": "{wheel}/modes.nc",
+               "track": "track.nc"}
+
+
+def _has_rule(name):
+    return name in {r.name for r in workflow.rules}
+
+
+def variant_touches(study, variant, stage, wheel=None):
+    """Whether ``variant`` of ``study`` changes anything ``stage`` (for ``wheel``) depends on."""
+    keys, upstream = STUDY_STAGES[stage]
+    changes = {variant: STUDIES[study].changes(variant)}
+    return rollnoise_studies.touches(changes, keys, wheel) or any(
+        variant_touches(study, variant, up, wheel) for up in upstream)
+
+
+def stage_path(stage, study, variant, wheel=None):
+    """The variant's file of ``stage``, or the main study's if the variant does not touch it."""
+    rel = STUDY_FILES[stage].format(wheel=wheel)
+    if variant_touches(study, variant, stage, wheel):
+        return f"{RESULTS}/studies/{study}/{variant}/{rel}"
+    if stage == "profile":
+        return wheel_file(type("W", (), {"wheel": wheel}))
+    return f"{RESULTS}/{rel}"
+
+
+def stage_input(stage):
+    return lambda w: stage_path(stage, w.study, w.variant, getattr(w, "wheel", None))
+
+
+def variant_cfg(w, *keys):
+    """The variant's config slice (top-level keys), as cfg() gives the main study's."""
+    vc = rollnoise_studies.variant_config(config, STUDIES[w.study].variants[w.variant])
+    return {key: vc[key] for key in keys}
+
+
+def _check_params(rule, expected):
+    """Guard: the stage rule's params are those re-derived below for a variant (else a
+    variant would silently run with the main study's values)."""
+    have = {k: v for k, v in getattr(rules, rule).params.items()}
+    if set(have) != set(expected):
+        raise WorkflowError(f"workflow/rules/studies.smk: rule {rule} has params "
+                            f"{sorted(have)}, the study rules re-derive {sorted(expected)}; "
+                            "update STUDY_STAGES and the use-rule block")
+    for name, keys in expected.items():
+        if isinstance(have[name], dict) and keys is not None and set(have[name]) != set(keys):
+            raise WorkflowError(f"workflow/rules/studies.smk: rule {rule} params {name} has "
+                                f"keys {sorted(have[name])}, STUDY_STAGES gives {sorted(keys)}")
+
+
+def _study_log(stage):
+    return f"logs/studies/{{study}}/{{variant}}/{stage}/{{wheel}}.log"
+
+
+wildcard_constraints:
+    study=STUDY_NAME,
+    variant=VARIANT_NAME,
+
+
+rule study_profile:
+    input:
+        profile=wheel_file,
+        code=code("studies"),
+    params:
+        overrides=lambda w: rollnoise_studies.profile_overrides(
+            STUDIES[w.study].changes(w.variant), w.wheel),
+    output:
+        f"{RESULTS}/studies/{{study}}/{{variant}}/wheels/{{wheel}}.yaml",
+    log:
+        _study_log("profile"),
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/profile/{{wheel}}.tsv"
+    script:
+        "../scripts/study_profile.py"
+
+
+_check_params("mesh", {"config_slice": ["mesh"]})
+
+
+use rule mesh as study_mesh with:
+    input:
+        profile=stage_input("profile"),
+        code=rules.mesh.input.code,
+    params:
+        config_slice=lambda w: variant_cfg(w, "mesh"),
+    output:
+        f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/mesh.nc",
+    log:
+        _study_log("mesh"),
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/mesh/{{wheel}}.tsv"
+
+
+if _has_rule("matrices"):
+    _check_params("matrices", {"slice": ["material"]})
+
+    use rule matrices as study_matrices with:
+        input:
+            mesh=stage_input("mesh"),
+            code=rules.matrices.input.code,
+        params:
+            slice=lambda w: variant_cfg(w, "material"),
+        output:
+            f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/matrices.nc",
+        log:
+            _study_log("matrices"),
+
+
+if _has_rule("modes"):
+    _check_params("modes", {"slice": ["harmonics", "modes"]})
+
+    use rule modes as study_modes with:
+        input:
+            mesh=stage_input("mesh"),
+            matrices=stage_input("matrices"),
+            code=rules.modes.input.code,
+        params:
+            slice=lambda w: variant_cfg(w, "harmonics", "modes"),
+        output:
+            f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/modes.nc",
+        log:
+            _study_log("modes"),
+
+
+_check_params("track", {"config_slice": ["track", "contact", "material", "frequency"],
+                        "speeds_kmh": None})
+
+
+use rule track as study_track with:
+    input:
+        code=rules.track.input.code,
+    params:
+        config_slice=lambda w: variant_cfg(w, "track", "contact", "material", "frequency"),
+        speeds_kmh=lambda w: rollnoise_studies.variant_config(
+            config, STUDIES[w.study].variants[w.variant])["study"]["speeds_kmh"],
+    output:
+        f"{RESULTS}/studies/{{study}}/{{variant}}/track.nc",
+    log:
+        "logs/studies/{study}/{variant}/track.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/track.tsv"
+
+
+def study_comparison(study):
+    """(kind, [(variant, wheel, file)]) compared for ``study``: the last stage present that
+    the study touches (natural frequencies from modes, or the track mobilities)."""
+    s = STUDIES[study]
+    wheel_stages = [st for st in ("profile", "mesh", "matrices", "modes")]
+    touches_wheel = any(variant_touches(study, v, st, wheel) for v in s.variants
+                        for st in wheel_stages for wheel in WHEELS)
+    if touches_wheel and _has_rule("modes"):
+        return "modes", [(v, wheel, stage_path("modes", study, v, wheel))
+                         for v in s.variants for wheel in WHEELS]
+    if touches_wheel:
+        return "mesh", [(v, wheel, stage_path("mesh", study, v, wheel))
+                        for v in s.variants for wheel in WHEELS]
+    return "track", [(v, None, stage_path("track", study, v)) for v in s.variants]
+
+
+rule study_table:
+    input:
+        datasets=lambda w: [f for _, _, f in study_comparison(w.study)[1]],
+        code=code("studies"),
+    params:
+        kind=lambda w: study_comparison(w.study)[0],
+        entries=lambda w: [[v, wh] for v, wh, _ in study_comparison(w.study)[1]],
+        study=lambda w: {"name": w.study, "path": STUDIES[w.study].path,
+                         "variants": STUDIES[w.study].variants},
+    output:
+        f"{RESULTS}/studies/{{study}}/comparison.csv",
+    log:
+        "logs/studies/{study}/study_table.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/study_table.tsv"
+    script:
+        "../scripts/study_table.py"
+
+
+rule study_figure:
+    input:
+        table=f"{RESULTS}/studies/{{study}}/comparison.csv",
+        code=code("plots_studies"),
+    output:
+        report(f"{RESULTS}/studies/{{study}}/figures/comparison.png",
+               caption="../report/study_comparison.rst", category="Parameter studies",
+               subcategory="{study}"),
+    log:
+        "logs/studies/{study}/study_figure.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/study_figure.tsv"
+    script:
+        "../scripts/study_figure.py"
+
+
+def study_outputs(names=None):
+    """Comparison table and figure of each study in ``names`` (default: config studies)."""
+    names = config.get("studies", []) if names is None else names
+    return [f"{RESULTS}/studies/{name}/{leaf}" for name in names
+            for leaf in ("comparison.csv", "figures/comparison.png")]
+
+
+rule studies:
+    input:
+        study_outputs(list(STUDIES)),

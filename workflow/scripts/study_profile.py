@@ -1,0 +1,16 @@
+"""Rule study_profile: wheel profile + a variant's profile overrides -> variant profile file."""
+
+import yaml
+
+from rollnoise.config import load_yaml
+from rollnoise.geometry import profile_from_mapping
+from rollnoise.studies import merge_profile
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+profile = merge_profile(load_yaml(sm.input.profile), sm.params.overrides)
+profile_from_mapping(profile, sm.output[0])  # a bad override fails here, with the file named
+with open(sm.output[0], "w") as out:
+    out.write(f"# {sm.input.profile} with study overrides {sm.params.overrides}\n")
+    yaml.safe_dump(profile, out, sort_keys=False)
+with open(sm.log[0], "w") as log:
+    log.write(f"{sm.input.profile} + {sm.params.overrides} -> {sm.output[0]}\n")
