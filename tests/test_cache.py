@@ -6,6 +6,7 @@ from __future__ import annotations
 import re
 
 import pytest
+
 from workflow_helpers import TINY, copy_repo, snakemake
 
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
