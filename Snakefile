@@ -22,6 +22,7 @@ include: "workflow/rules/matrices.smk"
 include: "workflow/rules/modes.smk"
 include: "workflow/rules/track.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/archive.smk"
 
 
 rule all:

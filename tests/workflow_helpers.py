@@ -76,7 +76,7 @@ def parse_dry_run(text: str) -> list[Job]:
 
 def dry_run(repo: Path, *args) -> list[Job]:
     """Jobs a dry run with all rerun triggers schedules (``all`` excluded)."""
-    proc = snakemake(repo, "-n", "--rerun-triggers", "params", "input", "code", "mtime", *args)
+    proc = snakemake(repo, "-n", *args, "--rerun-triggers", "params", "input", "code", "mtime")
     text = proc.stdout + proc.stderr
     jobs = [j for j in parse_dry_run(text) if j.rule != "all"]
     if not jobs:

@@ -24,7 +24,8 @@ rule figure_mesh:
         mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
         code=code("plots"),
     output:
-        f"{RESULTS}/figures/mesh_{{wheel}}.png",
+        report(f"{RESULTS}/figures/mesh_{{wheel}}.png", caption="../report/mesh.rst",
+               category="Mesh"),
     log:
         "logs/figure_mesh/{wheel}.log",
     wildcard_constraints:

@@ -144,14 +144,14 @@ use rule mesh as study_mesh with:
 
 
 if _has_rule("matrices"):
-    _check_params("matrices", {"slice": ["material"]})
+    _check_params("matrices", {"config_slice": ["material"]})
 
     use rule matrices as study_matrices with:
         input:
             mesh=stage_input("mesh"),
             code=rules.matrices.input.code,
         params:
-            slice=lambda w: variant_cfg(w, "material"),
+            config_slice=lambda w: variant_cfg(w, "material"),
         output:
             f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/matrices.nc",
         log:
@@ -159,7 +159,7 @@ if _has_rule("matrices"):
 
 
 if _has_rule("modes"):
-    _check_params("modes", {"slice": ["harmonics", "modes"]})
+    _check_params("modes", {"config_slice": ["harmonics", "modes"]})
 
     use rule modes as study_modes with:
         input:
@@ -167,7 +167,7 @@ if _has_rule("modes"):
             matrices=stage_input("matrices"),
             code=rules.modes.input.code,
         params:
-            slice=lambda w: variant_cfg(w, "harmonics", "modes"),
+            config_slice=lambda w: variant_cfg(w, "harmonics", "modes"),
         output:
             f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/modes.nc",
         log:

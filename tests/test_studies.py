@@ -1,0 +1,115 @@
+"""Parameter studies (issue 8 item 5, issue 10 study tables): the study tables are checked
+with one clear error; a study recomputes only what its variants change."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+from workflow_helpers import ROOT, TINY, dry_run, snakemake
+
+from rollnoise import studies
+from rollnoise.config import ConfigError
+
+
+@pytest.fixture
+def config():
+    return yaml.safe_load((ROOT / "config/config.yaml").read_text())
+
+
+def _table(tmp_path, text, name="s"):
+    path = tmp_path / f"{name}.tsv"
+    path.write_text(text.replace("|", "\t"))
+    return path
+
+
+def test_shipped_studies_load(config):
+    for name in ("pad_stiffness", "web_thickness"):
+        s = studies.load_study(ROOT / f"config/studies/{name}.tsv", config,
+                               ROOT / "config/wheels")
+        assert len(s.variants) >= 2
+    pad = studies.load_study(ROOT / "config/studies/pad_stiffness.tsv", config,
+                             ROOT / "config/wheels")
+    assert pad.changes("paper_250MN") == {}           # the paper's values: shares everything
+    assert pad.changes("soft_100MN")["track.vertical.pad_stiffness"] == 1.0e+8
+    web = studies.load_study(ROOT / "config/studies/web_thickness.tsv", config,
+                             ROOT / "config/wheels")
+    assert web.changes("web_28mm") == {}              # the profile's own thickness
+    assert web.changes("web_22mm") == {"wheel.straight_web.dimensions.web_thickness": 0.022}
+
+
+def test_variant_config_overrides_without_touching_the_base(config):
+    before = yaml.safe_dump(config)
+    vc = studies.variant_config(config, {"track.vertical.pad_stiffness": 1.0e+9})
+    assert vc["track"]["vertical"]["pad_stiffness"] == 1.0e+9
+    assert vc["track"]["lateral"] == config["track"]["lateral"]
+    assert yaml.safe_dump(config) == before
+
+
+@pytest.mark.parametrize(("text", "needles"), [
+    ("variant|track.vertical.pad_stiffness\na|1.0e+8\na|2.0e+8\n",
+     ["line 3", "duplicate variant name 'a'"]),
+    ("variant|track.vertical.pad_stifness\na|1.0e+8\n",
+     ["track.vertical.pad_stifness", "pad_stifness", "pad_stiffness"]),
+    ("variant|tracks.vertical.pad_stiffness\na|1.0e+8\n", ["tracks", "allowed", "track"]),
+    ("variant|wheel.straight_web.dimensions.web_thicknes\na|0.02\n",
+     ["web_thicknes", "web_thickness"]),
+    ("variant|wheel.no_wheel.dimensions.web_thickness\na|0.02\n", ["no_wheel", "straight_web"]),
+    ("variant|track.vertical.pad_stiffness\na|stiff\n", ["line 2", "'stiff' is not a number"]),
+    ("variant|track.vertical\na|1.0\n", ["whole section", "pad_stiffness"]),
+    ("name|track.vertical.pad_stiffness\na|1.0\n", ["first column must be 'variant'"]),
+    ("variant|track.vertical.pad_stiffness\na b|1.0\n", ["'a b'", "allowed"]),
+])
+def test_bad_tables_give_one_clear_error(tmp_path, config, text, needles):
+    path = _table(tmp_path, text)
+    with pytest.raises(ConfigError) as err:
+        studies.load_study(path, config, ROOT / "config/wheels")
+    message = str(err.value)
+    assert message.startswith(str(path)) and "\n" not in message
+    for needle in needles:
+        assert needle in message, message
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_studies_recompute_only_what_variants_change(tiny_study):
+    repo, _ = tiny_study   # main study built: anything shared must not be scheduled
+    jobs = dry_run(repo, "studies", "--configfile", TINY)
+    by_rule = {}
+    for j in jobs:
+        by_rule.setdefault(j.rule, []).append(j)
+    assert all(j.rule.startswith("study_") or j.rule == "studies" for j in jobs), \
+        sorted(by_rule)
+    # pad stiffness: only the track per variant; web thickness: wheel stages of 'thin' only
+    assert {j.wildcards["study"] for j in by_rule["study_track"]} == {"pad_stiffness"}
+    assert len(by_rule["study_track"]) == 2
+    for rule in ("study_profile", "study_mesh", "study_matrices", "study_modes"):
+        assert [(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule[rule]] == \
+            [("web_thickness", "thin")], rule
+    snakemake(repo, "-c2", "studies", "--configfile", TINY)
+    for name in ("pad_stiffness", "web_thickness"):
+        table = (repo / f"results/studies/{name}/comparison.csv").read_text().splitlines()
+        variants = {line.split(",")[0] for line in table[1:]}
+        rows = (repo / f"tests/data/tiny/studies/{name}.tsv").read_text().splitlines()[1:]
+        assert variants == {row.split("\t")[0] for row in rows}
+        assert (repo / f"results/studies/{name}/figures/comparison.png").stat().st_size > 0
+    assert not (repo / "results/studies/web_thickness/base").exists()   # shares the main study
+
+
+@pytest.mark.workflow
+def test_bad_study_table_stops_the_workflow(tiny_study):
+    repo, _ = tiny_study
+    bad = repo / "bad_studies"
+    bad.mkdir(exist_ok=True)
+    (bad / "dup.tsv").write_text("variant\ttrack.vertical.pad_stiffness\na\t1.0e+8\na\t2e+8\n")
+    proc = snakemake(repo, "-n", "--configfile", TINY, "--config", "studies_dir=bad_studies",
+                     check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    lines = [line for line in text.splitlines() if "duplicate variant name 'a'" in line]
+    assert len(lines) == 1 and lines[0].startswith("bad_studies/dup.tsv, line 3"), text
+    (bad / "dup.tsv").write_text("variant\ttrack.vertical.pad_stiffness\na\t-1.0e+8\n")
+    proc = snakemake(repo, "-n", "--configfile", TINY, "--config", "studies_dir=bad_studies",
+                     check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "bad_studies/dup.tsv, variant a: track.vertical.pad_stiffness" in text, text
