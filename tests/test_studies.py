@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import pytest
 import yaml
-from workflow_helpers import ROOT, TINY, dry_run, snakemake
 
 from rollnoise import studies
 from rollnoise.config import ConfigError
+from workflow_helpers import ROOT, TINY, dry_run, snakemake
 
 
 @pytest.fixture

@@ -14,9 +14,9 @@ import tarfile
 import numpy as np
 import pytest
 import xarray as xr
-from workflow_helpers import TINY, dry_run, snakemake
 
 from rollnoise.datasets import PROVENANCE_KEYS
+from workflow_helpers import TINY, dry_run, snakemake
 
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
