@@ -43,6 +43,8 @@ def all_outputs():
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
         ]
+    out += campbell_outputs()  # workflow/rules/campbell.smk
+    out += mobility_outputs()  # workflow/rules/mobility.smk
     out += [
         f"{RESULTS}/track.nc",
         f"{RESULTS}/contact_filter.nc",
