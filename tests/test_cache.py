@@ -24,19 +24,23 @@ def test_second_checkout_reuses_cached_results(tmp_path):
         pytest.skip("needs the cached matrices and modes rules")
     cache = tmp_path / "cache"
     cache.mkdir()
-    target = "results/straight_web/modes.nc"
-    args = ("-c2", "--configfile", TINY, "--cache", target)
+    checked = [("matrices", "results/straight_web/matrices.nc", "straight_web"),
+               ("modes", "results/straight_web/modes.nc", "straight_web")]
+    if "mobility" in _cached_rules(first):
+        checked.append(("mobility", "results/straight_web/mobility/100.nc", "straight_web_100"))
+    # (--cache takes optional rule names: targets go first)
+    args = (*(path for _, path, _ in checked), "-c2", "--cache", "--configfile", TINY)
     snakemake(first, *args, SNAKEMAKE_OUTPUT_CACHE=str(cache))
     assert any(cache.iterdir()), "the first run must store its cached outputs"
 
     second = copy_repo(tmp_path / "second")
     proc = snakemake(second, *args, SNAKEMAKE_OUTPUT_CACHE=str(cache))
-    for rule, path in (("matrices", "results/straight_web/matrices.nc"), ("modes", target)):
+    for rule, path, log_name in checked:
         # the provenance attribute `created` makes a recomputed file differ: same bytes means
         # the file was copied from the cache, and the rule's script (which writes the log) did
         # not run
         assert (second / path).read_bytes() == (first / path).read_bytes(), rule
-        assert (first / f"logs/{rule}/straight_web.log").read_text()
-        log = second / f"logs/{rule}/straight_web.log"
+        assert (first / f"logs/{rule}/{log_name}.log").read_text()
+        log = second / f"logs/{rule}/{log_name}.log"
         assert not log.exists() or not log.read_text(), rule   # snakemake may touch it
     assert "cache" in (proc.stdout + proc.stderr).lower()

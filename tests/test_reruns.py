@@ -139,17 +139,18 @@ def _loaded_modules(repo: Path, scripts: dict[str, Path]) -> dict[str, tuple[set
             "        exec(compile(ast.Module([node], []), sys.argv[1], 'exec'), {})\n"
             "print(' '.join(m.split('.')[1] for m in sys.modules if m.startswith('rollnoise.')))")
     env = {"PYTHONPATH": str(repo / "src"), "MPLBACKEND": "Agg"}
-    procs = {rule: subprocess.Popen([sys.executable, "-c", code, str(script)], cwd=repo,
-                                    env=env, stdout=subprocess.PIPE, text=True)
-             for rule, script in scripts.items()}
-    out = {}
-    for rule, proc in procs.items():
+    procs = {script: subprocess.Popen([sys.executable, "-c", code, str(script)], cwd=repo,
+                                      env=env, stdout=subprocess.PIPE, text=True)
+             for script in set(scripts.values())}
+    per_script = {}
+    for script, proc in procs.items():
         eager = set(proc.communicate()[0].split())
-        assert proc.returncode == 0, rule
+        assert proc.returncode == 0, script
         finder = modulefinder.ModuleFinder(path=[str(repo / "src")])
-        finder.run_script(str(scripts[rule]))
+        finder.run_script(str(script))
         reachable = {m.split(".")[1] for m in finder.modules if m.startswith("rollnoise.")}
-        out[rule] = (eager, reachable | eager)
+        per_script[script] = (eager, reachable | eager)
+    out = {rule: per_script[script] for rule, script in scripts.items()}
     return out
 
 

@@ -43,12 +43,28 @@ def test_tiny_study_end_to_end(tiny_study):
             absent = [k for k in PROVENANCE_KEYS if k not in ds.attrs]
             assert not absent, f"{path}: lacks provenance {absent}"
             json.loads(ds.attrs["config_slice"])
-            for name, var in ds.variables.items():
-                if var.dtype.kind in "fc":
-                    assert np.isfinite(var.values).all(), f"{path}: {name} has NaN or inf"
     # every rule logs, every non-cached job has a benchmark
     assert all((repo / "logs").rglob("*.log"))
     assert list((repo / "results" / "benchmarks").rglob("*.tsv"))
+
+
+# Known, reported deviations from "no NaN in any output" (issue 10); each entry must go once
+# its stage encodes the case without NaN (the test fails when an entry is no longer needed).
+KNOWN_NON_FINITE = {
+    # rotation stage: NaN marks "no critical speed below campbell.critical_max_speed_kmh"
+    ("campbell.nc", "critical_speed_kmh"),
+}
+
+
+def test_no_nan_or_inf_in_any_dataset(tiny_study):
+    repo, _ = tiny_study
+    found = set()
+    for path in sorted((repo / "results").rglob("*.nc")):
+        with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
+            for name, var in ds.variables.items():
+                if var.dtype.kind in "fc" and not np.isfinite(var.values).all():
+                    found.add((path.name, name))
+    assert found == KNOWN_NON_FINITE, f"non-finite values in {sorted(found)}"
 
 
 def test_report_captions_every_figure(tiny_study):

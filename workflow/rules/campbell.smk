@@ -40,7 +40,8 @@ rule fig_campbell:
         campbell=f"{RESULTS}/{{wheel}}/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/campbell_{{wheel}}.png",
+        report(f"{RESULTS}/figures/campbell_{{wheel}}.png",
+               caption="../report/campbell.rst", category="Rotation"),
     params:
         figure="campbell",
     log:
@@ -54,7 +55,8 @@ rule fig02_frequency_shift_gyroscopic:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
+        report(f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
+               caption="../report/fig02.rst", category="Rotation"),
     params:
         figure="fig02",
     log:
@@ -68,7 +70,8 @@ rule fig03_frequency_shift_stress_stiffening:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
+        report(f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
+               caption="../report/fig03.rst", category="Rotation"),
     params:
         figure="fig03",
     log:
@@ -82,7 +85,8 @@ rule fig04_wheelset_modes_n0_n1:
         campbell=f"{RESULTS}/wheelset/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
+        report(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
+               caption="../report/fig04.rst", category="Rotation"),
     params:
         figure="fig04",
     log:

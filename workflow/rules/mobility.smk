@@ -31,8 +31,8 @@ rule mobility:
         },
     log:
         "logs/mobility/{wheel}_{speed}.log",
-    benchmark:
-        "logs/mobility/{wheel}_{speed}.benchmark.tsv"
+    # cached between workflows (--cache); Snakemake forbids benchmark: here, the log has timing
+    cache: True
     script:
         "../scripts/mobility.py"
 
@@ -42,7 +42,8 @@ rule fig05_mobilities:
         mobility=f"{RESULTS}/straight_web/mobility/350.nc",
         code=code("mobility"),
     output:
-        f"{RESULTS}/figures/fig05_mobilities.png",
+        report(f"{RESULTS}/figures/fig05_mobilities.png", caption="../report/fig05.rst",
+               category="Mobility"),
     params:
         frequency=config["frequency"],
     log:

@@ -1,5 +1,5 @@
 # Tiny study for the workflow tests: merged over config/config.yaml (snakemake --configfile
-# tests/data/tiny/config.yaml); one coarse wheel, two speeds, two models, |n| <= 2, a narrow
+# tests/data/tiny/config.yaml); one coarse wheel, two speeds, two models, |n| <= 5, a narrow
 # frequency range at a coarse step. Every stage runs in seconds; the numbers are not physical
 # results.
 study:
@@ -21,7 +21,7 @@ mesh:
   max_size: 0.04
 
 harmonics:
-  max: 2
+  max: 5             # the rotation figures (paper Figs 2-3) draw n = 1..5
 
 modes:
   fmax_hz: 3000.0

@@ -1,0 +1,62 @@
+"""Progress and timing lines for a workflow job's log file (``logs/...``).
+
+Rules with ``cache: True`` cannot have a ``benchmark:`` file (Snakemake forbids it), so their
+scripts record wall time and peak memory here instead; long loops (speeds, harmonics,
+frequency chunks) report how far they are::
+
+    log = job_logger(snakemake.log[0], "mobility straight_web 350 km/h")
+    with timed(log, "pole-residue models"):
+        for n in each(log, harmonics, "harmonic"):
+            ...
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import resource
+import sys
+import time
+from collections.abc import Iterable, Iterator
+
+
+def job_logger(path: str, name: str) -> logging.Logger:
+    """A logger writing timestamped lines to ``path`` (the rule's log file)."""
+    log = logging.getLogger(f"rollnoise.job.{name}")
+    log.setLevel(logging.INFO)
+    log.propagate = False
+    for h in list(log.handlers):
+        log.removeHandler(h)
+        h.close()
+    handler = logging.FileHandler(path, mode="a")
+    handler.setFormatter(logging.Formatter("%(asctime)s %(name)s: %(message)s",
+                                           "%Y-%m-%dT%H:%M:%S"))
+    log.addHandler(handler)
+    return log
+
+
+def peak_memory_mb() -> float:
+    """Peak resident memory of this process, MB (ru_maxrss: kB on Linux, bytes on macOS)."""
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return rss / (1024 * 1024) if sys.platform == "darwin" else rss / 1024
+
+
+@contextlib.contextmanager
+def timed(log: logging.Logger, what: str) -> Iterator[None]:
+    """Log ``what`` with its wall time and the peak memory when the block ends."""
+    start = time.perf_counter()
+    log.info("%s: started", what)
+    yield
+    log.info("%s: done in %.2f s, peak memory %.0f MB", what, time.perf_counter() - start,
+             peak_memory_mb())
+
+
+def each(log: logging.Logger, items: Iterable, what: str, every: int = 1) -> Iterator:
+    """Yield from ``items``, logging ``what i/N (value)`` every ``every`` items."""
+    items = list(items)
+    start = time.perf_counter()
+    for i, item in enumerate(items, start=1):
+        if i == 1 or i % every == 0 or i == len(items):
+            log.info("%s %d/%d (%s), %.1f s", what, i, len(items), item,
+                     time.perf_counter() - start)
+        yield item
