@@ -1,0 +1,49 @@
+"""Execution profiles (issue 8 item 7): the SLURM profile's settings drive a cluster executor.
+SLURM itself is not available in CI, so the profile is run with the generic cluster executor
+(snakemake-executor-plugin-cluster-generic) whose submit command starts each job script as a
+local background process and records the resources it was given."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+from workflow_helpers import ROOT, TINY, copy_repo, snakemake
+
+pytestmark = [pytest.mark.workflow, pytest.mark.slow]
+
+SUBMIT = """#!/usr/bin/env bash
+# submit.sh RULE MEM_MB RUNTIME THREADS JOBSCRIPT: record the request, run the job detached
+echo "$1 $2 $3 $4" >> "$(dirname "$0")/submitted.txt"
+nohup bash "$5" > "$5.out" 2>&1 &
+echo "local-$!"
+"""
+
+
+def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
+    pytest.importorskip("snakemake_executor_plugin_cluster_generic")
+    repo = copy_repo(tmp_path / "repo")
+    slurm = yaml.safe_load((ROOT / "workflow/profiles/slurm/config.yaml").read_text())
+    assert slurm["executor"] == "slurm"
+    profile = tmp_path / "profile"
+    profile.mkdir()
+    (profile / "submit.sh").write_text(SUBMIT)
+    local = {**slurm, "executor": "cluster-generic", "jobs": 2, "latency-wait": 5,
+             "cluster-generic-submit-cmd":
+                 f"bash {profile / 'submit.sh'} {{rule}} {{resources.mem_mb}} "
+                 f"{{resources.runtime}} {{threads}}"}
+    (profile / "config.yaml").write_text(yaml.safe_dump(local))
+
+    targets = ["results/straight_web/matrices.nc", "results/track.nc"]
+    snakemake(repo, *targets, "--workflow-profile", profile, "--configfile", TINY)
+    for t in targets:
+        assert (repo / t).is_file(), t
+    submitted = {}
+    for line in (profile / "submitted.txt").read_text().splitlines():
+        rule, mem_mb, runtime, threads = line.split()
+        submitted[rule] = (int(mem_mb), int(runtime), int(threads))
+    assert {"mesh", "matrices", "track"} <= set(submitted)
+    # per-rule resources of the SLURM profile reach the executor, defaults elsewhere
+    for rule, (mem_mb, runtime, _) in submitted.items():
+        want = {**slurm["default-resources"], **slurm.get("set-resources", {}).get(rule, {})}
+        assert (mem_mb, runtime) == (want["mem_mb"], want["runtime"]), rule
+    assert submitted["matrices"][0] > submitted["mesh"][0]
