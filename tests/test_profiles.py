@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import pytest
 import yaml
+
 from workflow_helpers import ROOT, TINY, copy_repo, snakemake
 
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
