@@ -48,10 +48,11 @@ STUDY_STAGES = {
     "matrices": (["material"], ["mesh"]),
     "modes": (["harmonics", "modes"], ["mesh", "matrices"]),
     "track": (["track", "contact", "material", "frequency", "study.speeds_kmh"], []),
+    "mobility": (["study.models", "damping", "wheelset_rigid_body"], ["modes"]),
 }
 STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
                "matrices": "{wheel}/matrices.nc", "modes": "{wheel}/modes.nc",
-               "track": "track.nc"}
+               "track": "track.nc", "mobility": "{wheel}/mobility/{speed}.nc"}
 
 
 def _has_rule(name):
@@ -66,9 +67,9 @@ def variant_touches(study, variant, stage, wheel=None):
         variant_touches(study, variant, up, wheel) for up in upstream)
 
 
-def stage_path(stage, study, variant, wheel=None):
+def stage_path(stage, study, variant, wheel=None, speed=None):
     """The variant's file of ``stage``, or the main study's if the variant does not touch it."""
-    rel = STUDY_FILES[stage].format(wheel=wheel)
+    rel = STUDY_FILES[stage].format(wheel=wheel, speed=speed)
     if variant_touches(study, variant, stage, wheel):
         return f"{RESULTS}/studies/{study}/{variant}/{rel}"
     if stage == "profile":
@@ -77,7 +78,8 @@ def stage_path(stage, study, variant, wheel=None):
 
 
 def stage_input(stage):
-    return lambda w: stage_path(stage, w.study, w.variant, getattr(w, "wheel", None))
+    return lambda w: stage_path(stage, w.study, w.variant, getattr(w, "wheel", None),
+                                getattr(w, "speed", None))
 
 
 def variant_cfg(w, *keys):
@@ -191,6 +193,28 @@ use rule track as study_track with:
         "logs/studies/{study}/{variant}/track.log",
     benchmark:
         f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/track.tsv"
+
+
+if _has_rule("mobility"):
+    _check_params("mobility", {"config_slice": None})
+
+    def _variant_mobility_slice(w):
+        vc = rollnoise_studies.variant_config(config, STUDIES[w.study].variants[w.variant])
+        rb = vc.get("wheelset_rigid_body")
+        return {"study": {"models": vc["study"]["models"]}, "damping": vc["damping"],
+                "wheelset_rigid_body": ({k: v for k, v in rb.items() if k != "apply_to"}
+                                        if rb and w.wheel in rb.get("apply_to", []) else None)}
+
+    use rule mobility as study_mobility with:
+        input:
+            modes=stage_input("modes"),
+            code=rules.mobility.input.code,
+        params:
+            config_slice=_variant_mobility_slice,
+        output:
+            f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/mobility/{{speed}}.nc",
+        log:
+            "logs/studies/{study}/{variant}/mobility/{wheel}_{speed}.log",
 
 
 def study_comparison(study):
