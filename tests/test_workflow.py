@@ -7,6 +7,7 @@ from __future__ import annotations
 import gzip
 import io
 import json
+import re
 import subprocess
 import sys
 import tarfile
@@ -46,6 +47,24 @@ def test_tiny_study_end_to_end(tiny_study):
     # every rule logs, every non-cached job has a benchmark
     assert all((repo / "logs").rglob("*.log"))
     assert list((repo / "results" / "benchmarks").rglob("*.tsv"))
+
+
+def test_every_job_logs_and_benchmarks(tiny_study):
+    """Item 8: each job has a log; each has a benchmark file unless its rule is cached
+    (Snakemake forbids benchmark: there; those scripts log time and memory instead)."""
+    repo, _ = tiny_study
+    text = "\n".join(p.read_text() for p in (repo / "workflow/rules").glob("*.smk"))
+    cached = set(re.findall(r"^rule (\w+):(?:\n(?!rule ).*)*?\n\s+cache: True", text, re.M))
+    assert {"matrices", "modes"} <= cached
+    jobs = dry_run(repo, "--configfile", TINY, "--forceall")
+    assert all(j.log for j in jobs), [j.rule for j in jobs if not j.log]
+    assert all(j.benchmark or j.rule in cached for j in jobs), \
+        sorted({j.rule for j in jobs if not j.benchmark and j.rule not in cached})
+    for j in jobs:
+        for log in j.log:
+            assert (repo / log).is_file(), f"{j.rule}: no log {log}"
+        if j.rule in cached:
+            assert (repo / j.log[0]).read_text().strip(), f"{j.rule}: empty log"
 
 
 # Known, reported deviations from "no NaN in any output" (issue 10); each entry must go once

@@ -51,6 +51,8 @@ class Job:
     output: list[str]
     reason: str
     wildcards: dict[str, str]
+    log: list[str] = dataclasses.field(default_factory=list)
+    benchmark: str = ""
 
 
 _BLOCK = re.compile(r"^(?:local)?rule (\w+):\n((?:[ \t]+\S.*\n?)*)", re.MULTILINE)
@@ -70,7 +72,9 @@ def parse_dry_run(text: str) -> list[Job]:
         jobs.append(Job(match.group(1),
                         [p for p in fields.get("input", "").split(", ") if p],
                         [p for p in fields.get("output", "").split(", ") if p],
-                        fields.get("reason", ""), wildcards))
+                        fields.get("reason", ""), wildcards,
+                        [p for p in fields.get("log", "").split(", ") if p],
+                        fields.get("benchmark", "")))
     return jobs
 
 

@@ -31,6 +31,8 @@ rule critical_speeds_table:
         wheels=WHEELS,
     log:
         "logs/campbell/critical_speeds.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/critical_speeds_table.tsv"
     script:
         "../scripts/critical_speeds_table.py"
 
@@ -46,6 +48,8 @@ rule fig_campbell:
         figure="campbell",
     log:
         "logs/figures/campbell_{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig_campbell/{{wheel}}.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -61,6 +65,8 @@ rule fig02_frequency_shift_gyroscopic:
         figure="fig02",
     log:
         "logs/figures/fig02.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig02.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -76,6 +82,8 @@ rule fig03_frequency_shift_stress_stiffening:
         figure="fig03",
     log:
         "logs/figures/fig03.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig03.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -91,6 +99,8 @@ rule fig04_wheelset_modes_n0_n1:
         figure="fig04",
     log:
         "logs/figures/fig04.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig04.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -120,5 +130,7 @@ rule results_rotation:
         wheels=WHEELS,
     log:
         "logs/campbell/results_rotation.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/results_rotation.tsv"
     script:
         "../scripts/results_rotation.py"

@@ -28,6 +28,8 @@ rule figure_mesh:
                category="Mesh"),
     log:
         "logs/figure_mesh/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_mesh/{{wheel}}.tsv"
     wildcard_constraints:
         wheel="[A-Za-z0-9_-]+",
     script:

@@ -49,6 +49,8 @@ rule fig05_mobilities:
         frequency=config["frequency"],
     log:
         "logs/figures/fig05.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig05.tsv"
     script:
         "../scripts/fig_mobility.py"
 
