@@ -31,8 +31,8 @@ rule mobility:
         },
     log:
         "logs/mobility/{wheel}_{speed}.log",
-    benchmark:
-        "logs/mobility/{wheel}_{speed}.benchmark.tsv"
+    # cached between workflows (--cache); Snakemake forbids benchmark: here, the log has timing
+    cache: True
     script:
         "../scripts/mobility.py"
 
@@ -43,11 +43,14 @@ rule fig05_mobilities:
         track=f"{RESULTS}/track.nc",
         code=code("mobility", "plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig05_mobilities.png",
+        report(f"{RESULTS}/figures/fig05_mobilities.png", caption="../report/fig05.rst",
+               category="Mobility"),
     params:
         frequency=config["frequency"],
     log:
         "logs/figures/fig05.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig05.tsv"
     script:
         "../scripts/fig_mobility.py"
 
