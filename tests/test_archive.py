@@ -54,10 +54,12 @@ def test_one_modified_byte_is_reported(tmp_path):
     problems = archive.verify_archive(bad)
     assert any("tables/t.csv" in p and "modified" in p for p in problems)
     # one byte of the compressed file itself changed
-    raw = bytearray(path.read_bytes())
-    raw[len(raw) // 2] ^= 0xFF
-    (tmp_path / "raw.tar.gz").write_bytes(bytes(raw))
-    assert archive.verify_archive(tmp_path / "raw.tar.gz")
+    original = path.read_bytes()
+    for position in range(20, len(original), max(1, len(original) // 25)):
+        raw = bytearray(original)
+        raw[position] ^= 0xFF
+        (tmp_path / "raw.tar.gz").write_bytes(bytes(raw))
+        assert archive.verify_archive(tmp_path / "raw.tar.gz"), position
 
 
 def test_missing_member_is_reported(tmp_path):

@@ -13,6 +13,7 @@ import io
 import os
 import tarfile
 import tempfile
+import zlib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
@@ -78,7 +79,7 @@ def verify_archive(path: str | os.PathLike) -> list[str]:
     try:
         with tarfile.open(path, "r:gz") as tar:
             contents = {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
-    except (OSError, tarfile.TarError, EOFError, gzip.BadGzipFile) as exc:
+    except (OSError, tarfile.TarError, EOFError, zlib.error) as exc:
         return [f"{path}: not a readable .tar.gz archive ({exc})"]
     if MANIFEST not in contents:
         return [f"{path}: no {MANIFEST} in the archive"]
