@@ -77,6 +77,9 @@ def verify_archive(path: str | os.PathLike) -> list[str]:
 
     path = Path(path)
     try:
+        with gzip.open(path, "rb") as stream:  # read to the end: the gzip CRC and length are checked
+            while stream.read(1 << 20):
+                pass
         with tarfile.open(path, "r:gz") as tar:
             contents = {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
     except (OSError, tarfile.TarError, EOFError, zlib.error) as exc:
