@@ -10,7 +10,7 @@ rule radiation:
     output:
         f"{RESULTS}/{{wheel}}/radiation.nc",
     params:
-        config_slice=cfg("radiation", "harmonics"),
+        config_slice=cfg("radiation", "harmonics", "frequency"),
     threads: 2
     log:
         "logs/radiation/{wheel}.log",

@@ -17,8 +17,11 @@ rad = params["radiation"]
 mesh = datasets.read(sm.input.mesh)
 modes = datasets.read(sm.input.modes)
 lines = []
+# one-third-octave centres of the analysis range (10 Hz-10 kHz in the default study)
+centres = radiation.third_octave_centres(params["frequency"]["min_hz"],
+                                         params["frequency"]["max_hz"])
 ds = radiation.wheel_radiation(
-    mesh, modes, n_max=params["harmonics"]["max"],
+    mesh, modes, centres, n_max=params["harmonics"]["max"],
     rho0=rad.get("air_density", radiation.AIR_DENSITY),
     c0=rad.get("sound_speed", radiation.SOUND_SPEED),
     elements_per_wavelength=rad.get("elements_per_wavelength", 6),
