@@ -77,7 +77,7 @@ def verify_archive(path: str | os.PathLike) -> list[str]:
 
     path = Path(path)
     try:
-        with gzip.open(path, "rb") as stream:  # read to the end: the gzip CRC and length are checked
+        with gzip.open(path, "rb") as stream:  # read to the end: checks gzip CRC and length
             while stream.read(1 << 20):
                 pass
         with tarfile.open(path, "r:gz") as tar:
