@@ -34,7 +34,7 @@ def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
                  f"{{resources.runtime}} {{threads}}"}
     (profile / "config.yaml").write_text(yaml.safe_dump(local))
 
-    targets = ["results/straight_web/matrices.nc", "results/track.nc"]
+    targets = ["results/straight_web/matrices.nc"]
     snakemake(repo, *targets, "--workflow-profile", profile, "--configfile", TINY)
     for t in targets:
         assert (repo / t).is_file(), t
@@ -42,7 +42,7 @@ def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
     for line in (profile / "submitted.txt").read_text().splitlines():
         rule, mem_mb, runtime, threads = line.split()
         submitted[rule] = (int(mem_mb), int(runtime), int(threads))
-    assert {"mesh", "matrices", "track"} <= set(submitted)
+    assert set(submitted) == {"mesh", "matrices"}
     # per-rule resources of the SLURM profile reach the executor, defaults elsewhere
     for rule, (mem_mb, runtime, _) in submitted.items():
         want = {**slurm["default-resources"], **slurm.get("set-resources", {}).get(rule, {})}

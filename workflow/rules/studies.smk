@@ -4,6 +4,7 @@
 # (a variant equal to the main study shares all of them). The stage rules are reused with
 # `use rule ... with:` (same script, code inputs and cache flag; variant inputs, params, output).
 import glob
+import os
 
 from snakemake.utils import Paramspace
 
@@ -38,7 +39,8 @@ def _load_studies():
 
 
 STUDIES = _load_studies()
-# Paramspace holds each study table; its rows are the variants (folder = the variant column)
+# Paramspace holds each study table; its rows are the variants. Folders are named by the
+# variant column, not Paramspace's key~value pattern (dotted keys are no wildcard names).
 STUDY_SPACES = {name: Paramspace(study.table()) for name, study in STUDIES.items()}
 
 # stage -> (dotted config keys its params read, upstream stages). "wheel": a profile value.
@@ -73,7 +75,7 @@ def stage_path(stage, study, variant, wheel=None, speed=None):
     if variant_touches(study, variant, stage, wheel):
         return f"{RESULTS}/studies/{study}/{variant}/{rel}"
     if stage == "profile":
-        return wheel_file(type("W", (), {"wheel": wheel}))
+        return os.path.join(config.get("wheels_dir", "config/wheels"), f"{wheel}.yaml")
     return f"{RESULTS}/{rel}"
 
 
@@ -220,17 +222,16 @@ if _has_rule("mobility"):
 def study_comparison(study):
     """(kind, [(variant, wheel, file)]) compared for ``study``: the last stage present that
     the study touches (natural frequencies from modes, or the track mobilities)."""
-    s = STUDIES[study]
-    wheel_stages = [st for st in ("profile", "mesh", "matrices", "modes")]
-    touches_wheel = any(variant_touches(study, v, st, wheel) for v in s.variants
-                        for st in wheel_stages for wheel in WHEELS)
+    variants = list(STUDY_SPACES[study]["variant"])
+    touches_wheel = any(variant_touches(study, v, st, wheel) for v in variants
+                        for st in ("profile", "mesh", "matrices", "modes") for wheel in WHEELS)
     if touches_wheel and _has_rule("modes"):
         return "modes", [(v, wheel, stage_path("modes", study, v, wheel))
-                         for v in s.variants for wheel in WHEELS]
+                         for v in variants for wheel in WHEELS]
     if touches_wheel:
         return "mesh", [(v, wheel, stage_path("mesh", study, v, wheel))
-                        for v in s.variants for wheel in WHEELS]
-    return "track", [(v, None, stage_path("track", study, v)) for v in s.variants]
+                        for v in variants for wheel in WHEELS]
+    return "track", [(v, None, stage_path("track", study, v)) for v in variants]
 
 
 rule study_table:
