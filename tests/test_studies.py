@@ -113,3 +113,17 @@ def test_bad_study_table_stops_the_workflow(tiny_study):
     text = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert "bad_studies/dup.tsv, variant a: track.vertical.pad_stiffness" in text, text
+
+
+def test_compare_swl_keeps_model_and_speed():
+    import numpy as np
+    import xarray as xr
+
+    lwa = xr.DataArray(np.array([[90.0, 95.0], [91.0, 96.0]]), dims=("model", "speed_kmh"),
+                       coords={"model": ["eulerian", "nonrotating"], "speed_kmh": [100., 200.]})
+    table = studies.compare_swl({("soft", "w"): xr.Dataset({"lwa": lwa}),
+                                 ("stiff", "w"): xr.Dataset({"lwa": lwa + 1})})
+    assert list(table.columns) == ["variant", "wheel", "model", "speed_kmh", "lwa_db"]
+    row = table[(table.variant == "stiff") & (table.model == "nonrotating")
+                & (table.speed_kmh == 200.0)]
+    assert row["lwa_db"].item() == 97.0

@@ -277,3 +277,16 @@ def compare_modes(modes: Mapping[tuple[str, str], xr.Dataset]) -> pd.DataFrame:
         df.insert(0, "variant", variant)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)
+
+
+def compare_swl(swls: Mapping[tuple[str, str], xr.Dataset]) -> pd.DataFrame:
+    """Overall A-weighted sound power level ``lwa`` (dB(A) re 1 pW) per variant, wheel and the
+    dims of ``lwa`` in each wheel's swl dataset (model, speed_kmh)."""
+    frames = []
+    for (variant, wheel), ds in swls.items():
+        df = ds["lwa"].to_dataframe(name="lwa_db").reset_index()
+        df = df[[c for c in df.columns if c in ds["lwa"].dims or c == "lwa_db"]]
+        df.insert(0, "wheel", wheel)
+        df.insert(0, "variant", variant)
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)

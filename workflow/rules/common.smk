@@ -10,8 +10,9 @@ SRC = "src/rollnoise"
 WHEELS = config["study"]["wheels"]
 RESULTS = config.get("results_dir", "results")
 
-check_config(config, source=CONFIG_SOURCES)  # CONFIG_SOURCES: Snakefile
-check_track_stage_config(config, source=str(CONFIG_SOURCES))
+CONFIG_SOURCE = str(CONFIG_SOURCES)  # CONFIG_SOURCES (Snakefile): the merged config files
+check_config(config, source=CONFIG_SOURCES)
+check_track_stage_config(config, source=CONFIG_SOURCE)
 
 
 wildcard_constraints:
