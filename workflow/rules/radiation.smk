@@ -27,7 +27,8 @@ rule figure_radiation_efficiency:
         radiation=f"{RESULTS}/{{wheel}}/radiation.nc",
         code=code("plots_radiation"),
     output:
-        f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
+        report(f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
+               caption="../report/radiation_efficiency.rst", category="Radiation"),
     log:
         "logs/figure_radiation_efficiency/{wheel}.log",
     benchmark:
