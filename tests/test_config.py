@@ -20,6 +20,8 @@ BAD = [
     ("unknown_key", {"frequency": {"maxhz": 3000.0}}, "frequency.maxhz", "max_hz"),
     ("unknown_top_key", {"speeds_kmh": [100]}, "speeds_kmh", "study"),
     ("wrong_type", {"harmonics": {"max": "two"}}, "harmonics.max", "integer"),
+    ("yaml_exponent", {"material": {"youngs_modulus": "2.1e11"}}, "material.youngs_modulus",
+     "2.1e+11"),
     ("zero_speed", {"study": {"speeds_kmh": [0, 100]}}, "study.speeds_kmh[0]", "> 0"),
     ("negative_speed", {"study": {"speeds_kmh": [100, -50]}}, "study.speeds_kmh[1]", "> 0"),
     ("fmin_above_fmax", {"frequency": {"min_hz": 3000.0}}, "frequency.min_hz", "min_hz < max_hz"),
@@ -92,6 +94,10 @@ def test_sources_name_the_last_file_that_sets_a_key(tmp_path, monkeypatch):
 
 # --- the same through snakemake: one message, no job, no results --------------------------
 
+THROUGH_SNAKEMAKE = {"unknown_key", "wrong_type", "zero_speed", "fmin_above_fmax",
+                     "missing_wheel", "unknown_model"}
+
+
 @pytest.fixture(scope="module")
 def repo(tmp_path_factory):
     return copy_repo(tmp_path_factory.mktemp("config_repo"))
@@ -99,8 +105,8 @@ def repo(tmp_path_factory):
 
 @pytest.mark.workflow
 @pytest.mark.parametrize(("name", "change", "key", "allowed"),
-                         [BAD[0], BAD[2], BAD[3], BAD[5], BAD[10], BAD[11]],
-                         ids=[BAD[i][0] for i in (0, 2, 3, 5, 10, 11)])
+                         [b for b in BAD if b[0] in THROUGH_SNAKEMAKE],
+                         ids=[b[0] for b in BAD if b[0] in THROUGH_SNAKEMAKE])
 def test_snakemake_stops_before_any_job(repo, name, change, key, allowed):
     bad = repo / f"{name}.yaml"
     bad.write_text(yaml.safe_dump(change))

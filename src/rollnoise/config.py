@@ -172,8 +172,15 @@ def _explain(error, root: Mapping) -> tuple[list, str]:
                        f"(required in {key}: {', '.join(arg)})")
     if kind == "type":
         types = arg if isinstance(arg, list) else [arg]
+        hint = ""
+        if isinstance(value, str) and {"number", "integer"} & set(types):
+            try:
+                float(value)
+                hint = " (YAML reads this as text: write a dot and a signed exponent, e.g. 2.1e+11)"
+            except ValueError:
+                pass
         return parts, (f"{key} = {value!r} has the wrong type; allowed: "
-                       f"{' or '.join(types)}{about}")
+                       f"{' or '.join(types)}{about}{hint}")
     if kind == "enum":
         return parts, f"{key} = {value!r} is not allowed; allowed: {', '.join(map(str, arg))}"
     bounds = {"exclusiveMinimum": "> {}", "minimum": ">= {}", "exclusiveMaximum": "< {}",
