@@ -29,6 +29,7 @@ def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
     profile.mkdir()
     (profile / "submit.sh").write_text(SUBMIT)
     local = {**slurm, "executor": "cluster-generic", "jobs": 2, "latency-wait": 5,
+             "seconds-between-status-checks": 1,
              "cluster-generic-submit-cmd":
                  f"bash {profile / 'submit.sh'} {{rule}} {{resources.mem_mb}} "
                  f"{{resources.runtime}} {{threads}}"}

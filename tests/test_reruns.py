@@ -130,22 +130,25 @@ def _all_rules(repo: Path) -> set[str]:
 def _loaded_modules(repo: Path, scripts: dict[str, Path]) -> dict[str, tuple[set, set]]:
     """rule -> (eager, reachable) rollnoise modules of its script, from two independent
     references: ``eager`` is what Python's import machinery loads when the script's imports run
-    (``sys.modules`` afterwards, one fresh interpreter per script); ``reachable`` adds imports
-    inside functions, found by the standard library's bytecode scanner ``modulefinder``."""
-    code = ("import ast, importlib, sys\n"
-            "tree = ast.parse(open(sys.argv[1]).read())\n"
-            "for node in tree.body:\n"
-            "    if isinstance(node, (ast.Import, ast.ImportFrom)):\n"
-            "        exec(compile(ast.Module([node], []), sys.argv[1], 'exec'), {})\n"
-            "print(' '.join(m.split('.')[1] for m in sys.modules if m.startswith('rollnoise.')))")
-    env = {"PYTHONPATH": str(repo / "src"), "MPLBACKEND": "Agg"}
-    procs = {script: subprocess.Popen([sys.executable, "-c", code, str(script)], cwd=repo,
-                                      env=env, stdout=subprocess.PIPE, text=True)
-             for script in set(scripts.values())}
+    (``sys.modules`` afterwards; rollnoise modules are unloaded between scripts, third-party
+    ones stay to save time); ``reachable`` adds imports inside functions, found by the standard
+    library's bytecode scanner ``modulefinder``."""
+    code = ("import ast, sys\n"
+            "for path in sys.argv[1:]:\n"
+            "    for m in [m for m in sys.modules if m.split('.')[0] == 'rollnoise']:\n"
+            "        del sys.modules[m]\n"
+            "    for node in ast.parse(open(path).read()).body:\n"
+            "        if isinstance(node, (ast.Import, ast.ImportFrom)):\n"
+            "            exec(compile(ast.Module([node], []), path, 'exec'), {})\n"
+            "    print(' '.join(m.split('.')[1] for m in sys.modules\n"
+            "                   if m.startswith('rollnoise.')) or '-')")
+    unique = sorted(set(scripts.values()))
+    proc = subprocess.run([sys.executable, "-c", code, *map(str, unique)], cwd=repo,
+                          capture_output=True, text=True, check=True,
+                          env={"PYTHONPATH": str(repo / "src"), "MPLBACKEND": "Agg"})
     per_script = {}
-    for script, proc in procs.items():
-        eager = set(proc.communicate()[0].split())
-        assert proc.returncode == 0, script
+    for script, line in zip(unique, proc.stdout.splitlines(), strict=True):
+        eager = set(line.split()) - {"-"}
         finder = modulefinder.ModuleFinder(path=[str(repo / "src")])
         finder.run_script(str(script))
         reachable = {m.split(".")[1] for m in finder.modules if m.startswith("rollnoise.")}
