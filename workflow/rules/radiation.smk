@@ -28,7 +28,8 @@ rule figure_radiation_efficiency:
         code=code("plots_radiation"),
     output:
         report(f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
-               caption="../report/radiation_efficiency.rst", category="Radiation"),
+               caption="../report/radiation_efficiency.rst", category="Radiation",
+               subcategory="{wheel}"),
     log:
         "logs/figure_radiation_efficiency/{wheel}.log",
     benchmark:
