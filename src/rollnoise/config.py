@@ -8,6 +8,7 @@ sentence naming the file, the key and the fix, before any job starts.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -147,6 +148,23 @@ def _schema_at(schema: Mapping, root: Mapping) -> Mapping:
     return schema
 
 
+def _description(root: Mapping, schema_path: list):
+    """The innermost ``description`` on the way to a failing schema keyword (``$ref``s and
+    array ``items`` followed), so a bad list item is described by its list."""
+    node, desc = root, root.get("description")
+    for step in schema_path:
+        node = _schema_at(node, root) if isinstance(node, Mapping) else node
+        try:
+            node = node[step]
+        except (KeyError, IndexError, TypeError):
+            break
+        if isinstance(node, Mapping):
+            node = _schema_at(node, root)
+            if isinstance(node.get("description"), str):
+                desc = node["description"]
+    return desc if desc is not root.get("description") else None
+
+
 def _explain(error, root: Mapping) -> tuple[list, str]:
     """(key path, one sentence) for a jsonschema validation error."""
     parts = list(error.absolute_path)
@@ -155,7 +173,7 @@ def _explain(error, root: Mapping) -> tuple[list, str]:
     schema = _schema_at(error.schema, root) if isinstance(error.schema, Mapping) else {}
     kind = error.validator
     arg = error.validator_value
-    desc = schema.get("description")
+    desc = _description(root, list(error.schema_path)[:-1])
     about = f" ({desc})" if isinstance(desc, str) and kind not in ("additionalProperties",
                                                                    "required") else ""
     if kind == "additionalProperties":
@@ -174,11 +192,10 @@ def _explain(error, root: Mapping) -> tuple[list, str]:
         types = arg if isinstance(arg, list) else [arg]
         hint = ""
         if isinstance(value, str) and {"number", "integer"} & set(types):
-            try:
-                float(value)
+            if re.fullmatch(r"[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d+", value.strip()):
                 hint = " (YAML reads this as text: write a dot and a signed exponent, e.g. 2.1e+11)"
-            except ValueError:
-                pass
+            elif re.fullmatch(r"[+-]?(\d+\.?\d*|\.\d+)", value.strip()):
+                hint = " (write the number without quotes)"
         return parts, (f"{key} = {value!r} has the wrong type; allowed: "
                        f"{' or '.join(types)}{about}{hint}")
     if kind == "enum":
