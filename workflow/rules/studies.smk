@@ -51,10 +51,12 @@ STUDY_STAGES = {
     "modes": (["harmonics", "modes"], ["mesh", "matrices"]),
     "track": (["track", "contact", "material", "frequency", "study.speeds_kmh"], []),
     "mobility": (["study.models", "damping", "wheelset_rigid_body"], ["modes"]),
+    "radiation": (["radiation", "harmonics"], ["mesh", "modes"]),
 }
 STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
                "matrices": "{wheel}/matrices.nc", "modes": "{wheel}/modes.nc",
-               "track": "track.nc", "mobility": "{wheel}/mobility/{speed}.nc"}
+               "track": "track.nc", "mobility": "{wheel}/mobility/{speed}.nc",
+               "radiation": "{wheel}/radiation.nc"}
 
 
 def _has_rule(name):
@@ -217,6 +219,22 @@ if _has_rule("mobility"):
             f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/mobility/{{speed}}.nc",
         log:
             "logs/studies/{study}/{variant}/mobility/{wheel}_{speed}.log",
+
+
+if _has_rule("radiation"):
+    _check_params("radiation", {"config_slice": ["radiation", "harmonics"]})
+
+    use rule radiation as study_radiation with:
+        input:
+            mesh=stage_input("mesh"),
+            modes=stage_input("modes"),
+            code=rules.radiation.input.code,
+        params:
+            config_slice=lambda w: variant_cfg(w, "radiation", "harmonics"),
+        output:
+            f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/radiation.nc",
+        log:
+            _study_log("radiation"),
 
 
 def study_comparison(study):
