@@ -127,3 +127,21 @@ def test_compare_swl_keeps_model_and_speed():
     row = table[(table.variant == "stiff") & (table.model == "nonrotating")
                 & (table.speed_kmh == 200.0)]
     assert row["lwa_db"].item() == 97.0
+
+
+@pytest.mark.workflow
+def test_study_rules_stop_if_a_stage_rule_changes_its_params(tmp_path):
+    """A variant must never silently run with the main study's values: if a stage rule's params
+    no longer match what studies.smk re-derives for a variant, the workflow stops."""
+    from workflow_helpers import copy_repo
+
+    repo = copy_repo(tmp_path)
+    smk = repo / "workflow/rules/mesh.smk"
+    text = smk.read_text()
+    assert 'config_slice=cfg("mesh"),' in text
+    smk.write_text(text.replace('config_slice=cfg("mesh"),',
+                                'config_slice=cfg("mesh", "material"),'))
+    proc = snakemake(repo, "-n", "--configfile", TINY, check=False)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert "rule mesh params config_slice has keys ['material', 'mesh']" in text, text[-2000:]
