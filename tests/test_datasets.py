@@ -60,3 +60,30 @@ def test_written_file_is_world_readable(tmp_path):
     ds = _labelled(xr.Dataset({"a": ("x", np.arange(3.0))}))
     path = datasets.write(ds, tmp_path / "perm.nc")
     assert path.stat().st_mode & 0o044 == 0o044
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf, complex(0, np.nan)])
+def test_non_finite_values_are_refused_naming_variable_and_file(tmp_path, bad):
+    values = np.arange(4.0) if not isinstance(bad, complex) else np.arange(4.0) + 0j
+    values[2] = bad
+    ds = _labelled(xr.Dataset({"fine": ("x", np.arange(4.0)), "broken": ("x", values)}))
+    with pytest.raises(ValueError) as err:
+        datasets.write(ds, tmp_path / "nan.nc")
+    message = str(err.value)
+    assert str(tmp_path / "nan.nc") in message and "broken (1 of 4 values)" in message
+    assert "fine" not in message and datasets.MISSING_MEANING in message
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_non_finite_coordinate_is_refused(tmp_path):
+    ds = _labelled(xr.Dataset({"a": ("x", np.arange(2.0))}, coords={"x": [0.0, np.nan]}))
+    with pytest.raises(ValueError, match=r"NaN or inf in x \(1 of 2"):
+        datasets.write(ds, tmp_path / "c.nc")
+
+
+def test_declared_missing_values_are_written(tmp_path):
+    ds = _labelled(xr.Dataset({"a": ("x", np.array([1.0, np.nan]))}))
+    ds["a"].attrs[datasets.MISSING_MEANING] = "NaN: not computed (no mode in this band)"
+    back = datasets.read(datasets.write(ds, tmp_path / "ok.nc"))
+    np.testing.assert_array_equal(back["a"].values, ds["a"].values)
+    assert back["a"].attrs[datasets.MISSING_MEANING].startswith("NaN")

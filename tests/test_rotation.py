@@ -146,8 +146,11 @@ def test_critical_speed_matches_direct_singular_stiffness():
         mu = scipy.linalg.eigvals(m["K"], b_n)
         mu = mu[(np.abs(mu.imag) < 1e-9 * np.abs(mu)) & (mu.real > 0)].real
         speeds = np.sort(rot.train_speed_kmh(np.sqrt(mu), r0))
-        ours = crit["critical_speed_kmh"].sel(n=n).values
-        ours = ours[np.isfinite(ours)]
+        found = crit["critical_speed_found"].sel(n=n).values.astype(bool)
+        ours = crit["critical_speed_kmh"].sel(n=n).values[found]
+        # no NaN: modes without a crossing below the limit hold the limit (a lower bound)
+        np.testing.assert_array_equal(crit["critical_speed_kmh"].sel(n=n).values[~found],
+                                      5000.0)
         assert len(ours) > 0
         for v in ours:
             assert np.min(np.abs(speeds - v)) < 1e-7 * v

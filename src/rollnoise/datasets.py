@@ -1,9 +1,12 @@
 """NetCDF storage of stage datasets: native complex numbers, units, provenance, atomic writes.
 
 Every data variable must carry ``units`` and ``long_name``; :func:`write` refuses a dataset
-that lacks them, so no stage can silently produce an unlabelled file. Files are written to a
-temporary name in the target folder and renamed, so an interrupted job never leaves a
-valid-looking output. Read them back with :func:`read`, or with plain xarray::
+that lacks them, so no stage can silently produce an unlabelled file. It also refuses NaN or inf
+in any float or complex variable (data or coordinate) unless the variable's attributes declare
+what a non-finite value means (``missing_meaning``), so a failed computation cannot pass as a
+result: stages encode "no value" by a finite sentinel and a mask variable instead. Files are
+written to a temporary name in the target folder and renamed, so an interrupted job never leaves
+a valid-looking output. Read them back with :func:`read`, or with plain xarray::
 
     xarray.open_dataset(path, engine="netcdf4", auto_complex=True)
 """
@@ -106,6 +109,28 @@ def check_labels(ds: xr.Dataset, name: str = "dataset") -> None:
         raise ValueError(f"{name}: variables lack attributes: {'; '.join(missing)}")
 
 
+#: attribute that allows NaN/inf in a variable by stating what they mean
+MISSING_MEANING = "missing_meaning"
+
+
+def check_finite(ds: xr.Dataset, name: str = "dataset") -> None:
+    """Raise ``ValueError`` naming the variables that hold NaN or inf (float/complex), except
+    those whose attrs declare :data:`MISSING_MEANING`."""
+    bad = []
+    for var in ds.variables:
+        data = ds[var]
+        if data.dtype.kind not in "fc" or MISSING_MEANING in data.attrs:
+            continue
+        count = data.size - int(np.count_nonzero(np.isfinite(data.values)))
+        if count:
+            bad.append(f"{var} ({count} of {data.size} values)")
+    if bad:
+        raise ValueError(
+            f"{name}: NaN or inf in {'; '.join(bad)}; a stage must not write non-finite "
+            f"numbers: fix the computation, or encode 'no value' by a finite sentinel and a "
+            f"mask variable, or declare the meaning in attrs['{MISSING_MEANING}']")
+
+
 def _encoding(ds: xr.Dataset) -> dict:
     enc = {}
     for var in ds.variables:
@@ -122,10 +147,13 @@ def write(ds: xr.Dataset, path: str | os.PathLike, config_slice: Mapping | None 
     """Write ``ds`` atomically to ``path`` as NetCDF4 with provenance attributes.
 
     Complex variables are stored natively (netCDF4 ``auto_complex``) and read back
-    bit-identical. Existing provenance attributes of ``ds`` are replaced.
+    bit-identical. Existing provenance attributes of ``ds`` are replaced. Refuses unlabelled
+    variables (:func:`check_labels`) and undeclared NaN/inf (:func:`check_finite`) before
+    anything is written.
     """
     path = Path(path)
     check_labels(ds, str(path))
+    check_finite(ds, str(path))
     out = ds.copy()
     out.attrs = {**ds.attrs, **provenance(config_slice, inputs)}
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -418,8 +418,9 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
     mode (eq. 21, tracked by eigenvector correlation on a grid of ``step_kmh``) is bracketed at
     its first sign change and the root refined with Brent's method on the eigenproblem, the
     branch at each trial Ω chosen by correlation with the bracketing eigenvector. Above the
-    critical speed the wave runs forward in the inertial frame (paper §4.1.3). NaN where no
-    crossing occurs below ``max_speed_kmh``.
+    critical speed the wave runs forward in the inertial frame (paper §4.1.3). Where no
+    crossing occurs up to ``max_speed_kmh`` (and for rigid-body modes) ``critical_speed_found``
+    is 0 and ``critical_speed_kmh`` holds ``max_speed_kmh`` (a lower bound), never NaN.
     """
     effects = check_effects(effects)
     r0 = float(modes.attrs["r0"])
@@ -457,9 +458,13 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
                 root = grid[j - 1] + (grid[j] - grid[j - 1]) * f_lo / (f_lo - f_hi)
             result[i, k] = train_speed_kmh(root, r0)
     ds = xr.Dataset(coords={"n": harmonics, "mode": modes["mode"].values})
-    ds["critical_speed_kmh"] = (("n", "mode"), result, {
+    found = np.isfinite(result)
+    ds["critical_speed_kmh"] = (("n", "mode"), np.where(found, result, max_speed_kmh), {
         "units": "km h-1", "long_name": "train speed at which the backward wave's inertial-frame "
-        "frequency reaches zero"})
+        "frequency reaches zero (where critical_speed_found = 0: none up to this search limit)"})
+    ds["critical_speed_found"] = (("n", "mode"), found.astype(np.int8), {
+        "units": "1", "long_name": "1 if a critical speed was found below the search limit, 0 "
+        "if none (or a rigid-body mode)"})
     ds["f0"] = (("n", "mode"), modes["f0"].sel(n=harmonics).values,
                 {"units": "Hz", "long_name": "non-rotating natural frequency"})
     ds.attrs.update(effects=",".join(sorted(effects)), max_speed_kmh=max_speed_kmh,
@@ -505,8 +510,8 @@ def campbell(modes: xr.Dataset, speeds_kmh: Sequence[float],
     crit = critical_speeds(modes, effects=cases[critical_case],
                            max_speed_kmh=critical_max_speed_kmh, step_kmh=critical_step_kmh)
     ds = ds.assign_coords(n_backward=crit["n"].values)
-    ds["critical_speed_kmh"] = (("n_backward", "mode"), crit["critical_speed_kmh"].values,
-                                crit["critical_speed_kmh"].attrs)
+    for name in ("critical_speed_kmh", "critical_speed_found"):
+        ds[name] = (("n_backward", "mode"), crit[name].values, crit[name].attrs)
     ds.attrs.update(r0=float(modes.attrs["r0"]), critical_case=critical_case,
                     critical_max_speed_kmh=critical_max_speed_kmh,
                     critical_step_kmh=critical_step_kmh)
@@ -514,13 +519,15 @@ def campbell(modes: xr.Dataset, speeds_kmh: Sequence[float],
 
 
 def critical_speed_summary(campbell_ds: xr.Dataset) -> dict:
-    """Lowest critical speed of a campbell Dataset with its n, mode, f0 and label."""
-    crit = campbell_ds["critical_speed_kmh"].values
+    """Lowest critical speed of a campbell Dataset with its n, mode, f0 and label (NaN speed
+    and n = −1 if no mode has one below the search limit)."""
+    found = campbell_ds["critical_speed_found"].values.astype(bool)
+    crit = np.where(found, campbell_ds["critical_speed_kmh"].values, np.inf)
     row = {"case": campbell_ds.attrs.get("critical_case", ""),
            "critical_speed_kmh": np.nan, "n": -1, "mode": -1, "f0_hz": np.nan, "label": ""}
-    if np.all(np.isnan(crit)):
+    if not found.any():
         return row
-    i, k = np.unravel_index(np.nanargmin(crit), crit.shape)
+    i, k = np.unravel_index(np.argmin(crit), crit.shape)
     n = int(campbell_ds["n_backward"][i])
     row.update(critical_speed_kmh=float(crit[i, k]), n=n, mode=int(campbell_ds["mode"][k]),
                f0_hz=float(campbell_ds["f0"].sel(n=n).values[k]))
