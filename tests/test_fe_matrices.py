@@ -179,3 +179,22 @@ def test_stiffness_and_geometric_stiffness_match_cartesian_energy(n):
     assert np.real(u.conj() @ Kg @ u) == pytest.approx(2 * geometric, rel=1e-6)
     assert abs(np.imag(u.conj() @ Kg @ u)) < 1e-10 * abs(geometric)
     assert np.abs(Kg - Kg.conj().T).max() <= 1e-13 * np.abs(Kg).max()
+
+
+def test_free_polygon_static_solve_is_finite_and_unconstrained_solve_is_an_error(monkeypatch):
+    """A free polygon (no clamp, no axis) has two n = 0 rigid motions (axial translation,
+    torsion): the static solve fixes them (rigid_body_fix) and gives a finite ū0 with
+    K0 ū0 = c0 on the free dofs; with nothing constrained it stops with a clear error, not NaN."""
+    mesh = rectangle_mesh(0.15, 0.3, -0.02, 0.02, 6, 2, clamped=(), name="free_polygon")
+    mats = fe.assemble(mesh, STEEL)
+    u0 = mats["static_displacement"].values
+    assert np.isfinite(u0).all() and np.abs(u0).max() > 0
+    fixed = fe.rigid_body_fix(mats)
+    free = ~fixed
+    residual = (fe.matrix(mats, "K0") @ u0 - mats["c0"].values)[free]
+    assert np.abs(residual).max() < 1e-9 * np.abs(mats["c0"].values).max()
+    monkeypatch.setattr(fe, "rigid_body_fix", lambda m: None)
+    with pytest.raises(fe.SingularStiffnessError,
+                       match=r"free_polygon: the static centrifugal solve .* is singular: a "
+                             r"rigid-body motion is not constrained \(0 clamped nodes, 0 axis"):
+        fe.assemble(mesh, STEEL)

@@ -1,7 +1,5 @@
 """Modal basis dataset: completeness below fmax, normalisation, projections, −n symmetry, I/O."""
 
-import warnings
-
 import numpy as np
 import pytest
 import scipy.linalg as sla
@@ -104,7 +102,7 @@ def test_dataset_round_trip(setup, tmp_path):
         np.testing.assert_array_equal(back[var].values, md[var].values)
 
 
-def test_warns_when_fewer_modes_converge(setup, monkeypatch):
+def test_non_convergence_is_an_error_naming_wheel_and_n(setup, monkeypatch):
     mesh, mats, _ = setup
     real = spla.eigsh
 
@@ -113,10 +111,39 @@ def test_warns_when_fewer_modes_converge(setup, monkeypatch):
         raise spla.ArpackNoConvergence("no", vals[:3], vecs[:, :3])
 
     monkeypatch.setattr(modes.spla, "eigsh", failing)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
+    with pytest.raises(modes.ModalBasisError, match=r"test_wheel, n = 2: .*did not converge: "
+                       r"only 3 of \d+ modes; lower modes.fmax_hz"):
         modes.modal_basis(mesh, mats, harmonics=[2], fmax=FMAX)
-    assert any("test_wheel" in str(w.message) and "n = 2" in str(w.message) for w in caught)
+
+
+def test_basis_missing_a_mode_below_fmax_is_an_error(setup, monkeypatch):
+    """An eigen-solution that misses a mode below fmax (here: the solver returns the modes
+    shifted by one) stops with the wheel, n and both counts instead of a short basis."""
+    mesh, mats, _ = setup
+    real = modes._eigen
+
+    def skipping(K, M, k, wheel, n):
+        vals, vecs = real(K, M, k + 1, wheel, n)
+        return (vals[1:], vecs[:, 1:]) if n == 1 else (vals[:k], vecs[:, :k])
+
+    monkeypatch.setattr(modes, "_eigen", skipping)
+    with pytest.raises(modes.ModalBasisError,
+                       match=r"test_wheel, n = 1: the basis does not reach fmax = 12000 Hz: "
+                             r"(\d+) modes below it converged, (\d+) exist"):
+        modes.modal_basis(mesh, mats, harmonics=[0, 1, 2], fmax=FMAX)
+
+
+def test_too_few_dofs_for_the_mode_count_is_an_error(monkeypatch):
+    """A mesh so coarse that one harmonic has fewer dofs than the common mode count."""
+    mesh = rectangle_mesh(0.0, R1, Z0, Z1, 2, 1, clamped=(), name="coarse_disc")
+    mats = fe.assemble(mesh, STEEL)
+    sizes = {n: modes.reduced_system(mats, n)[0].shape[0] for n in (0, 2)}
+    assert sizes[2] < sizes[0]       # the axis removes more dofs at |n| >= 2
+    monkeypatch.setattr(modes, "count_below", lambda K, M, fmax: K.shape[0])
+    with pytest.raises(modes.ModalBasisError,
+                       match=rf"coarse_disc, n = 2: only {sizes[2]} degrees of freedom, fewer "
+                             rf"than the {sizes[0]} modes"):
+        modes.modal_basis(mesh, mats, harmonics=[0, 2], fmax=FMAX)
 
 
 def test_bad_input_raises(setup):

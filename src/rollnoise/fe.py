@@ -539,11 +539,40 @@ def rigid_body_fix(mats: xr.Dataset) -> np.ndarray | None:
     return fixed
 
 
+class SingularStiffnessError(ValueError):
+    """A static solve is singular: the constraints leave a rigid-body motion free."""
+
+
+#: smallest/largest LU pivot below which a stiffness matrix is taken as singular (a rigid-body
+#: motion left free gives ~1e-17, a constrained wheel ~1e-4)
+SINGULAR_PIVOT_RATIO = 1e-12
+
+
 def centrifugal_displacement(mats: xr.Dataset) -> np.ndarray:
-    """Static displacement ū0 = K0⁻¹ c0 for Ω = 1 rad/s (paper eq. 11), n = 0 constraints."""
+    """Static displacement ū0 = K0⁻¹ c0 for Ω = 1 rad/s (paper eq. 11), n = 0 constraints.
+
+    Raises :class:`SingularStiffnessError` (naming the wheel) instead of returning NaN or an
+    arbitrary rigid-body displacement when the constrained K0 is singular.
+    """
     T = constraint_basis(mats, 0, "tilde", extra_fixed=rigid_body_fix(mats))
     K = (T.T @ matrix(mats, "K0") @ T).tocsc()
-    q = spla.spsolve(K, T.T @ mats["c0"].values)
+    pivots = np.zeros(1)
+    try:
+        lu = spla.splu(K)
+        pivots = np.abs(lu.U.diagonal())
+    except RuntimeError:      # SuperLU: "Factor is exactly singular"
+        pass
+    if not pivots.size or not pivots.min() > SINGULAR_PIVOT_RATIO * pivots.max():
+        raise SingularStiffnessError(
+            f"{mats.attrs.get('name') or 'wheel'}: the static centrifugal solve K0 u0 = c0 "
+            f"(n = 0, eq. 11) is singular: a rigid-body motion is not constrained "
+            f"({int(mats['clamped'].values.sum())} clamped nodes, "
+            f"{int(mats['axis'].values.sum())} axis nodes); clamp an edge (profile "
+            f"clamped_edges) or check the mesh")
+    q = lu.solve(T.T @ mats["c0"].values)
+    if not np.isfinite(q).all():
+        raise SingularStiffnessError(
+            f"{mats.attrs.get('name') or 'wheel'}: the static centrifugal solve gave NaN/inf")
     return T @ q
 
 

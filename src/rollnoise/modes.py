@@ -10,8 +10,6 @@ and every modal matrix of −n is the complex conjugate of the stored +n one.
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
@@ -24,6 +22,10 @@ LABELS = np.array(fe.COMPONENTS)
 RADIAL_TAGS = ("tread",)
 AXIAL_TAGS = ("web_face", "rim_face")
 SHIFT_HZ = 1.0  # shift-invert at σ = −(2π·1 Hz)²: K − σM is definite even with rigid modes
+
+
+class ModalBasisError(RuntimeError):
+    """The modal basis is incomplete (eigen-solver failure); the message names wheel, n, fix."""
 
 
 def frequencies_hz(eigenvalues: np.ndarray) -> np.ndarray:
@@ -70,9 +72,10 @@ def _eigen(K, M, k: int, wheel: str, n: int):
         vals, vecs = spla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0, OPinv=opinv,
                                 ncv=min(size, max(2 * k + 1, k + 32)), tol=1e-10)
     except spla.ArpackNoConvergence as exc:
-        vals, vecs = exc.eigenvalues, exc.eigenvectors
-        warnings.warn(f"{wheel}, n = {n}: only {vals.size} of {k} modes converged",
-                      stacklevel=3)
+        raise ModalBasisError(
+            f"{wheel}, n = {n}: the eigen-solver (ARPACK shift-invert) did not converge: only "
+            f"{exc.eigenvalues.size} of {k} modes; lower modes.fmax_hz or coarsen the mesh "
+            f"(mesh.max_size), and report the case if it persists") from None
     order = np.argsort(vals)
     return vals[order], vecs[:, order]
 
@@ -158,8 +161,8 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
 
     Every mode below ``fmax`` (Hz) of every n is found (counted exactly by Sylvester's inertia,
     :func:`count_below`); every n holds the same number of modes (the largest count), the
-    extras above fmax flagged by ``below_fmax``. Warns (naming wheel
-    and n) when fewer modes converge than asked.
+    extras above fmax flagged by ``below_fmax``. Raises :class:`ModalBasisError` (naming wheel
+    and n) when the eigen-solver does not converge or the basis would miss a mode below fmax.
     """
     harmonics = [int(n) for n in harmonics]
     if not harmonics or min(harmonics) < 0:
@@ -170,21 +173,26 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                          f"got {fmax}")
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
-    counts = {}
+    counts, sizes = {}, {}
     for n in harmonics:
         K, M, _ = reduced_system(mats, n)
-        counts[n] = count_below(K, M, fmax)
+        counts[n], sizes[n] = count_below(K, M, fmax), K.shape[0]
     count = max(1, *counts.values())
+    short = {n: size for n, size in sizes.items() if size < count}
+    if short:           # checked before the (expensive) eigen-solutions
+        n, size = next(iter(short.items()))
+        worst = max(counts, key=counts.get)
+        raise ModalBasisError(
+            f"{wheel}, n = {n}: only {size} degrees of freedom, fewer than the {count} modes "
+            f"below fmax = {fmax:g} Hz of n = {worst} that every n must hold; refine the mesh "
+            f"(mesh.max_size) or lower modes.fmax_hz")
     solved = {n: solve_harmonic(mats, n, count, wheel) for n in harmonics}
     for n, (f, _) in solved.items():
         if np.count_nonzero(f < fmax) < counts[n]:
-            warnings.warn(f"{wheel}, n = {n}: {np.count_nonzero(f < fmax)} modes below fmax "
-                          f"converged, {counts[n]} expected", stacklevel=2)
-    available = min(f.size for f, _ in solved.values())
-    if available < count:
-        warnings.warn(f"{wheel}: only {available} modes for some n, fewer than the {count} "
-                      f"below fmax; keeping the first {available} for every n", stacklevel=2)
-        count = available
+            raise ModalBasisError(
+                f"{wheel}, n = {n}: the basis does not reach fmax = {fmax:g} Hz: "
+                f"{np.count_nonzero(f < fmax)} modes below it converged, {counts[n]} exist "
+                f"(Sylvester count); lower modes.fmax_hz or change the mesh (mesh.max_size)")
 
     M = fe.matrix(mats, "M")
     G = fe.matrix(mats, "G")
