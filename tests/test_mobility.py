@@ -217,3 +217,28 @@ def test_free_ring_rigid_modes_regularised():
             ref = _direct(modes, speed, model, FREQ)
             err = np.abs(y.sel(model=model).values - ref) / np.abs(ref).max()
             assert err.max() < 1e-5, (model, speed, err.max())
+
+
+def test_decomposition_check_detects_wrong_residues(ring):
+    """The pole–residue check compares with its own direct inverse of eq. (24): exact residues
+    pass at rounding level, residues off by 1e-4 (relative) fail it."""
+    from rollnoise import rotation
+
+    system = rotation.modal_system(ring, 2, "eulerian", rotation.EFFECTS, DAMPING)
+    omega = rotation.angular_speed(300.0, ring.attrs["r0"])
+    poles, right, left = mb.pole_residue(system, omega)
+    assert mb.decomposition_error(system, omega, poles, right, left) < 1e-10
+    wrong = right * (1 + 1e-4 * RNG.standard_normal(right.shape))
+    assert mb.decomposition_error(system, omega, poles, wrong, left) > 1e-6
+
+
+def test_defective_poles_are_an_error_not_garbage(monkeypatch):
+    """Without the rigid-mode regularisation the free ring's f0 = 0 modes give defective double
+    poles (errors of 1e276 in the samples): wheel_mobility must stop naming model, n, speed."""
+    modes = ring_modes(ring_parameters(foundation=0.0, coupling=0.0), n_max=2)
+    modes.attrs["name"] = "free_ring"
+    monkeypatch.setattr(mb, "regularise_rigid_modes", lambda system: system)
+    with pytest.raises(mb.DecompositionError,
+                       match=r"free_ring, model nonrotating, n = -1, 0 km/h: the pole-residue "
+                             r"form misses the direct solve"):
+        mb.wheel_mobility(modes, 0.0, damping=DAMPING)

@@ -112,12 +112,51 @@ def regularise_rigid_modes(system: rotation.ModalSystem,
     return dataclasses.replace(system, stiffness=stiffness)
 
 
+class DecompositionError(RuntimeError):
+    """The pole–residue form does not reproduce the modal receptance (defective poles)."""
+
+
+#: relative accuracy with which the pole–residue form must reproduce the modal receptance
+#: (the decomposition reaches ~1e-12; a defective pole pair gives O(1) or worse)
+DECOMPOSITION_TOLERANCE = 1e-6
+#: frequencies (Hz) at which it is checked against a direct solve of eq. (24)
+CHECK_FREQUENCIES_HZ = (3.7, 47.3, 613.1, 4271.9, 14683.3)
+
+
+def decomposition_error(system: rotation.ModalSystem, omega: float, poles: np.ndarray,
+                        right: np.ndarray, left: np.ndarray,
+                        frequencies_hz=CHECK_FREQUENCIES_HZ) -> float:
+    """Largest relative difference between Σ_k r_k l_kᵀ/(iω − λ_k) and the direct inverse of
+    the modal dynamic stiffness (eq. 24) at ``frequencies_hz`` (max-norm per frequency)."""
+    w = 2 * np.pi * np.asarray(frequencies_hz, dtype=float)
+    exact = np.linalg.inv(system.dynamic_stiffness(omega, w))            # (f, m, m)
+    kernel = 1.0 / (1j * w[:, None] - poles[None, :])                    # (f, pole)
+    approx = (right.T[None, :, :] * kernel[:, None, :]) @ left
+    scale = np.abs(exact).max(axis=(1, 2))
+    return float(np.max(np.abs(approx - exact).max(axis=(1, 2)) / scale))
+
+
 def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
                        damping: Mapping[str, float] | None):
-    """Poles, modal, force and contact residues of one model and signed harmonic."""
+    """Poles, modal, force and contact residues of one model and signed harmonic.
+
+    The decomposition is checked against direct solves (:func:`decomposition_error`); a
+    defective or nearly defective pole set (left after the rigid-mode regularisation) raises
+    :class:`DecompositionError` naming wheel, model, n and speed instead of returning
+    inaccurate residues.
+    """
     frame, effects, moving = MODEL_SYSTEMS[model]
     system = regularise_rigid_modes(rotation.modal_system(modes, n, frame, effects, damping))
-    poles, right, left = pole_residue(system, 0.0 if frame == "lagrangian" else omega)
+    frame_omega = 0.0 if frame == "lagrangian" else omega
+    poles, right, left = pole_residue(system, frame_omega)
+    error = decomposition_error(system, frame_omega, poles, right, left)
+    if not error <= DECOMPOSITION_TOLERANCE:          # also catches NaN
+        raise DecompositionError(
+            f"{modes.attrs.get('name', 'wheel')}, model {model}, n = {n}, "
+            f"{rotation.train_speed_kmh(omega, float(modes.attrs['r0'])):g} km/h: the "
+            f"pole-residue form misses the direct solve by {error:.1e} (relative; tolerance "
+            f"{DECOMPOSITION_TOLERANCE:g}): defective or nearly repeated poles (e.g. undamped "
+            f"rigid-body modes); check the modes (f0, damping) or use direct_contact_mobility")
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
         poles = poles - 1j * n * omega
     phi = contact_shape(modes, n)                                    # (mode, direction)
