@@ -111,8 +111,8 @@ def _decoded(name: str) -> str:
 @pytest.mark.slow
 def test_snakemake_killed_mid_job_leaves_no_output_and_rerun_completes(tmp_path):
     """SIGKILL the whole Snakemake process group while the matrices job runs: no matrices.nc
-    exists afterwards (Snakemake had marked it incomplete); the rerun builds it and a third
-    run has nothing to do."""
+    exists afterwards (Snakemake had marked it incomplete); after `--unlock` the rerun builds
+    it and a third run has nothing to do."""
     repo = tmp_path / "repo"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(repo)], check=True)
     config = _tiny_config(repo)
@@ -138,6 +138,10 @@ def test_snakemake_killed_mid_job_leaves_no_output_and_rerun_completes(tmp_path)
         proc.wait()
     assert not target.exists()
     assert not any(p.name == "matrices.nc" for p in repo.rglob("*.nc"))
+    # Snakemake's lock survives a kill: the rerun says how to recover (--unlock) and runs nothing
+    locked = subprocess.run(cmd, cwd=repo, env=env, capture_output=True, text=True)
+    assert locked.returncode != 0 and "--unlock" in locked.stdout + locked.stderr
+    subprocess.run(cmd + ["--unlock"], cwd=repo, env=env, capture_output=True, check=True)
     rerun = subprocess.run(cmd, cwd=repo, env=env, capture_output=True, text=True)
     assert rerun.returncode == 0, rerun.stderr[-4000:]
     assert datasets.read(target).sizes["nnz"] > 0
