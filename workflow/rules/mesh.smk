@@ -24,9 +24,12 @@ rule figure_mesh:
         mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
         code=code("plots"),
     output:
-        f"{RESULTS}/figures/mesh_{{wheel}}.png",
+        report(f"{RESULTS}/figures/mesh_{{wheel}}.png", caption="../report/mesh.rst",
+               category="Mesh"),
     log:
         "logs/figure_mesh/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_mesh/{{wheel}}.tsv"
     wildcard_constraints:
         wheel="[A-Za-z0-9_-]+",
     script:
