@@ -69,10 +69,9 @@ def test_every_job_logs_and_benchmarks(tiny_study):
 
 # Known, reported deviations from "no NaN in any output" (issue 10); each entry must go once
 # its stage encodes the case without NaN (the test fails when an entry is no longer needed).
-KNOWN_NON_FINITE = {
-    # rotation stage: NaN marks "no critical speed below campbell.critical_max_speed_kmh"
-    ("campbell.nc", "critical_speed_kmh"),
-}
+# None left: campbell's "no critical speed" is the search limit + critical_speed_found mask,
+# and datasets.write refuses NaN unless a variable declares its meaning (missing_meaning).
+KNOWN_NON_FINITE: set[tuple[str, str]] = set()
 
 
 def test_no_nan_or_inf_in_any_dataset(tiny_study):

@@ -43,6 +43,8 @@ import scipy.sparse
 import scipy.special
 import xarray as xr
 
+from rollnoise import datasets
+
 AIR_DENSITY = 1.2
 SOUND_SPEED = 343.0
 _CHUNK = 100_000  # (points × φ) per kernel work array: cache-sized
@@ -889,20 +891,26 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(count > 0, np.where(use, sig, 0.0).sum(-1) / count, np.nan)
 
-    def var(dims, data, long_name, units):
-        return dims, data, {"long_name": long_name, "units": units}
+    def var(dims, data, long_name, units, missing=None):
+        attrs = {"long_name": long_name, "units": units}
+        if missing:   # datasets.write refuses NaN unless its meaning is declared
+            attrs[datasets.MISSING_MEANING] = missing
+        return dims, data, attrs
 
+    no_mode = "NaN: this n has no mode below fmax"
+    no_motion = "NaN: the mode has no normal velocity on this surface"
     nf_, nfm = ("n", "frequency"), ("n", "frequency", "mode")
     return xr.Dataset(
         {
             "sigma_radial": var(nf_, curve(sig_r, "radial"),
-                                "radiation efficiency, radial motion of the tread", "1"),
+                                "radiation efficiency, radial motion of the tread", "1", no_mode),
             "sigma_axial": var(nf_, curve(sig_z, "axial"),
-                               "radiation efficiency, axial motion of web and rim faces", "1"),
+                               "radiation efficiency, axial motion of web and rim faces", "1",
+                               no_mode),
             "sigma_radial_mode": var(nfm, sig_r, "radiation efficiency of the mode's tread "
-                                     "normal velocity", "1"),
+                                     "normal velocity", "1", no_motion),
             "sigma_axial_mode": var(nfm, sig_z, "radiation efficiency of the mode's web and rim "
-                                    "face normal velocity", "1"),
+                                    "face normal velocity", "1", no_motion),
             "radiation_resistance": var(
                 ("n", "frequency", "mode", "mode2"), resistance,
                 "modal radiation resistance R_n, W = qdot^H R_n qdot for e^{in theta}", "s-1"),
