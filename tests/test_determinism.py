@@ -4,6 +4,7 @@ shapes do not depend on the eigen-solver's start vector (sign normalisation)."""
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -57,7 +58,8 @@ def _same_attrs(a: dict, b: dict, skip=()) -> bool:
     return keys == set(b) - set(skip) and all(np.array_equal(a[k], b[k]) for k in keys)
 
 
-def assert_identical(a: xr.Dataset, b: xr.Dataset, where: str) -> None:
+def assert_identical(a: xr.Dataset, b: xr.Dataset, where: str,
+                     skip: tuple[str, ...] = ("created",)) -> None:
     """Same variables, dims, dtypes, values (bitwise, NaN-aware) and attributes except
     provenance ``created``."""
     assert set(a.variables) == set(b.variables), where
@@ -66,7 +68,7 @@ def assert_identical(a: xr.Dataset, b: xr.Dataset, where: str) -> None:
         assert x.dims == y.dims and x.dtype == y.dtype, (where, name)
         np.testing.assert_array_equal(x.values, y.values, err_msg=f"{where}: {name}")
         assert _same_attrs(x.attrs, y.attrs), (where, name)
-    assert _same_attrs(a.attrs, b.attrs, skip=("created",)), where
+    assert _same_attrs(a.attrs, b.attrs, skip=skip), where
 
 
 @pytest.mark.slow
@@ -102,3 +104,36 @@ def test_mode_shapes_do_not_depend_on_the_start_vector(monkeypatch):
         np.testing.assert_allclose(other[name].values, ref[name].values, rtol=0,
                                    atol=1e-7 * scale, err_msg=name)
     assert (other["label"].values == ref["label"].values).all()
+
+
+def _input_paths(attrs: dict) -> list[str]:
+    """Provenance input files by path (their hashes change with the upstream ``created``)."""
+    return [item["path"] for item in json.loads(attrs.get("inputs", "[]"))]
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_tiny_study_twice_gives_identical_results(tiny_study, tmp_path):
+    """The whole tiny study built a second time in a fresh copy: every dataset has identical
+    variables (bitwise) and attributes apart from provenance time; every table is identical."""
+    from workflow_helpers import TINY, copy_repo, snakemake
+
+    first, _ = tiny_study
+    second = copy_repo(tmp_path / "second")
+    snakemake(second, "-c2", "--configfile", TINY, timeout=900)
+    results = [first / "results", second / "results"]
+    files = [sorted(p.relative_to(r) for p in r.rglob("*")
+                    if p.is_file() and "benchmarks" not in p.parts) for r in results]
+    assert files[0] == files[1]
+    compared = 0
+    for rel in files[0]:
+        a, b = (r / rel for r in results)
+        if rel.suffix == ".nc":
+            x, y = datasets.read(a), datasets.read(b)
+            assert_identical(x, y, str(rel), skip=("created", "inputs"))
+            assert _input_paths(x.attrs) == _input_paths(y.attrs), rel
+            compared += 1
+        elif rel.suffix in (".csv", ".tsv", ".md"):
+            assert a.read_bytes() == b.read_bytes(), rel
+            compared += 1
+    assert compared >= 10
