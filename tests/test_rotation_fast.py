@@ -160,6 +160,12 @@ def _reference_critical_speeds(modes, effects, max_speed_kmh, step_kmh, rigid_be
     return out
 
 
+def _critical_or_nan(crit, n):
+    """Critical speeds of harmonic n, NaN where ``critical_speed_found`` says none was found."""
+    found = crit["critical_speed_found"].sel(n=n).values.astype(bool)
+    return np.where(found, crit["critical_speed_kmh"].sel(n=n).values, np.nan)
+
+
 @pytest.mark.parametrize("rigid", [False, True])
 @pytest.mark.parametrize("effects", [("gyroscopic", "centrifugal"), rot.EFFECTS, ()])
 def test_direct_critical_speeds_equal_bracket_and_brent(effects, rigid):
@@ -168,7 +174,7 @@ def test_direct_critical_speeds_equal_bracket_and_brent(effects, rigid):
     ref = _reference_critical_speeds(modes, effects, 4000.0, 10.0)
     found = 0
     for n, expected in ref.items():
-        got = crit["critical_speed_kmh"].sel(n=n).values
+        got = _critical_or_nan(crit, n)
         np.testing.assert_array_equal(np.isnan(got), np.isnan(expected))
         np.testing.assert_allclose(got, expected, rtol=1e-9)
         found += np.count_nonzero(np.isfinite(expected))
@@ -183,5 +189,5 @@ def test_critical_speeds_without_effects_are_f0_over_n():
         omega_c = 2 * np.pi * modes["f0"].sel(n=n).values / n
         expected = rot.train_speed_kmh(omega_c, R0)
         expected = np.where(expected <= 4000.0, expected, np.nan)
-        np.testing.assert_allclose(crit["critical_speed_kmh"].sel(n=n).values, expected,
+        np.testing.assert_allclose(_critical_or_nan(crit, n), expected,
                                    rtol=1e-12)
