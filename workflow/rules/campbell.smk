@@ -31,6 +31,8 @@ rule critical_speeds_table:
         wheels=WHEELS,
     log:
         "logs/campbell/critical_speeds.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/critical_speeds_table.tsv"
     script:
         "../scripts/critical_speeds_table.py"
 
@@ -40,11 +42,14 @@ rule fig_campbell:
         campbell=f"{RESULTS}/{{wheel}}/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/campbell_{{wheel}}.png",
+        report(f"{RESULTS}/figures/campbell_{{wheel}}.png",
+               caption="../report/campbell.rst", category="Rotation"),
     params:
         figure="campbell",
     log:
         "logs/figures/campbell_{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig_campbell/{{wheel}}.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -54,11 +59,14 @@ rule fig02_frequency_shift_gyroscopic:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
+        report(f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
+               caption="../report/fig02.rst", category="Rotation"),
     params:
         figure="fig02",
     log:
         "logs/figures/fig02.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig02.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -68,11 +76,14 @@ rule fig03_frequency_shift_stress_stiffening:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
+        report(f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
+               caption="../report/fig03.rst", category="Rotation"),
     params:
         figure="fig03",
     log:
         "logs/figures/fig03.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig03.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -82,11 +93,14 @@ rule fig04_wheelset_modes_n0_n1:
         campbell=f"{RESULTS}/wheelset/campbell.nc",
         code=code("plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
+        report(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
+               caption="../report/fig04.rst", category="Rotation"),
     params:
         figure="fig04",
     log:
         "logs/figures/fig04.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig04.tsv"
     script:
         "../scripts/fig_rotation.py"
 
@@ -116,5 +130,7 @@ rule results_rotation:
         wheels=WHEELS,
     log:
         "logs/campbell/results_rotation.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/results_rotation.tsv"
     script:
         "../scripts/results_rotation.py"
