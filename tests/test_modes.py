@@ -152,3 +152,15 @@ def test_bad_input_raises(setup):
         modes.modal_basis(mesh, mats, harmonics=[-1, 0])
     with pytest.raises(ValueError, match="fmax"):
         modes.modal_basis(mesh, mats, fmax=0.0)
+
+
+def test_parallel_workers_give_the_serial_basis(setup):
+    """Harmonics solved and projected in 2 forked worker processes: the same dataset."""
+    mesh, mats, md = setup
+    parallel = modes.modal_basis(mesh, mats, harmonics=range(4), fmax=FMAX, workers=2)
+    for var in md.data_vars:
+        if md[var].dtype.kind in "fc":
+            np.testing.assert_allclose(parallel[var].values, md[var].values, rtol=1e-12,
+                                       atol=1e-12 * np.abs(md[var].values).max())
+        else:
+            np.testing.assert_array_equal(parallel[var].values, md[var].values)

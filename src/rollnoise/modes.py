@@ -178,41 +178,81 @@ def nodal_circles(uz_path: np.ndarray, threshold: float = 0.1) -> np.ndarray:
 
 
 #: Matrices dataset seen by the worker processes of :func:`_map_harmonics` (set before fork).
-_WORKER_MATS: xr.Dataset | None = None
+#: (mesh, matrices) seen by the worker processes of :func:`_map_harmonics` (set before fork).
+_WORKER_DATA: tuple[xr.Dataset, xr.Dataset] | None = None
 
 
-def _count_task(n: int, fmax: float, mats: xr.Dataset | None = None) -> tuple[int, int]:
+def _count_task(n: int, fmax: float, data=None) -> tuple[int, int]:
     """(modes below fmax, reduced size) of harmonic n."""
-    K, M, _ = reduced_system(_WORKER_MATS if mats is None else mats, n)
+    _, mats = _WORKER_DATA if data is None else data
+    K, M, _ = reduced_system(mats, n)
     return count_below(K, M, fmax), K.shape[0]
 
 
-def _solve_task(n: int, k: int, wheel: str, mats: xr.Dataset | None = None):
-    """solve_harmonic in a worker: (f, shapes, warning messages raised there)."""
+def _solve_task(n: int, k: int, wheel: str, data=None):
+    """solve_harmonic and the modal projections of harmonic n (in a worker): (f, projections
+    (see :func:`project_harmonic`), warning messages raised there)."""
+    mesh, mats = _WORKER_DATA if data is None else data
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        f, vecs = solve_harmonic(_WORKER_MATS if mats is None else mats, n, k, wheel)
-    return f, vecs, [str(w.message) for w in caught]
+        f, vecs = solve_harmonic(mats, n, k, wheel)
+    return f, project_harmonic(mesh, mats, n, vecs[:, :k]), [str(w.message) for w in caught]
 
 
-def _map_harmonics(task, harmonics, mats: xr.Dataset, workers: int, *args) -> dict:
+def _map_harmonics(task, harmonics, data, workers: int, *args) -> dict:
     """{n: task(n, *args)} over the harmonics, in ``workers`` forked processes if > 1.
 
-    Each harmonic is independent (its own factorisation and eigensolve), so the parallel
-    results are those of the serial loop. Workers inherit ``mats`` by fork (no copy).
+    Each harmonic is independent (its own factorisation, eigensolve and projections), so the
+    parallel results are those of the serial loop. Workers inherit ``data`` = (mesh, mats) by
+    fork (no copy) and return only the small modal arrays.
     """
     serial = workers <= 1 or len(harmonics) <= 1
     if serial or "fork" not in multiprocessing.get_all_start_methods():
-        return {n: task(n, *args, mats) for n in harmonics}
-    global _WORKER_MATS
-    _WORKER_MATS = mats
+        return {n: task(n, *args, data) for n in harmonics}
+    global _WORKER_DATA
+    _WORKER_DATA = data
     try:
         with ProcessPoolExecutor(min(workers, len(harmonics)),
                                  mp_context=multiprocessing.get_context("fork")) as pool:
             futures = {n: pool.submit(task, n, *args) for n in harmonics}
             return {n: future.result() for n, future in futures.items()}
     finally:
-        _WORKER_MATS = None
+        _WORKER_DATA = None
+
+
+def project_harmonic(mesh: xr.Dataset, mats: xr.Dataset, n: int, vecs: np.ndarray) -> dict:
+    """Mass-normalised shapes of harmonic n (dof, mode) reduced to the arrays of modes.nc.
+
+    Returns per-n arrays: gyroscopic, centrifugal, geometric_stiffness (mode, mode2),
+    surface_gram_radial / _axial (mode, mode2), contact_shape (mode, 2), point_shape
+    (mode, point, 3), boundary_shape (bnode, 3, mode), kinetic_fraction (mode, 3),
+    nodal_circles (mode; before the axial-label mask).
+    """
+    n_dof = int(mats.attrs["n_dof"])
+    count = vecs.shape[1]
+    M = fe.matrix(mats, "M")
+    phi = _mass_normalise(vecs, M)
+    out = {"gyroscopic": hermitian_projection(fe.matrix(mats, "G"), phi),
+           "centrifugal": hermitian_projection(fe.matrix(mats, "B"), phi),
+           "geometric_stiffness": (hermitian_projection(fe.geometric_stiffness(mats, n=n), phi)
+                                   if "Kg0" in mats else np.zeros((count, count), complex))}
+    for name, tags in (("surface_gram_radial", RADIAL_TAGS), ("surface_gram_axial", AXIAL_TAGS)):
+        P, w = surface_operator(mesh, tags, n_dof)
+        area = float(w.sum())
+        un = P @ phi
+        out[name] = (un.T * w) @ un / area if area > 0 else np.zeros((count, count))
+    contact = int(mesh.attrs["contact_node"])
+    web_centre = int(mesh.attrs.get("web_centre_node", contact))
+    nodal = phi.reshape(-1, 3, count)
+    out["contact_shape"] = nodal[contact][[0, 2]].T
+    out["point_shape"] = np.stack([(nodal[node] * np.array([1, 1j, 1])[:, None]).T
+                                   for node in (contact, web_centre)], axis=1)
+    out["boundary_shape"] = nodal[np.unique(mesh["boundary_edges"].values)]
+    out["kinetic_fraction"] = np.einsum("ncm,ncm->mc", nodal, (M @ phi).reshape(-1, 3, count))
+    path = face_path(mesh)
+    out["nodal_circles"] = (nodal_circles(nodal[path, 2]) if path.size
+                            else np.full(count, -1, dtype=np.int64))
+    return out
 
 
 def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
@@ -234,7 +274,7 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                          f"got {fmax}")
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
-    counted = _map_harmonics(_count_task, harmonics, mats, workers, fmax)
+    counted = _map_harmonics(_count_task, harmonics, (mesh, mats), workers, fmax)
     counts = {n: c for n, (c, _) in counted.items()}
     sizes = {n: size for n, (_, size) in counted.items()}
     count = max(1, *counts.values())
@@ -247,11 +287,11 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
             f"below fmax = {fmax:g} Hz of n = {worst} that every n must hold; refine the mesh "
             f"(mesh.max_size) or lower modes.fmax_hz")
     solved = {}
-    for n, (f, vecs, messages) in _map_harmonics(_solve_task, harmonics, mats, workers,
-                                                 count, wheel).items():
+    for n, (f, parts, messages) in _map_harmonics(_solve_task, harmonics, (mesh, mats),
+                                                  workers, count, wheel).items():
         for message in messages:
             warnings.warn(message, stacklevel=2)
-        solved[n] = (f, vecs)
+        solved[n] = (f, parts)
     for n, (f, _) in solved.items():
         if np.count_nonzero(f < fmax) < counts[n]:
             raise ModalBasisError(
@@ -259,45 +299,22 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                 f"{np.count_nonzero(f < fmax)} modes below it converged, {counts[n]} exist "
                 f"(Sylvester count); lower modes.fmax_hz or change the mesh (mesh.max_size)")
 
-    M = fe.matrix(mats, "M")
-    G = fe.matrix(mats, "G")
-    Bc = fe.matrix(mats, "B")
-    has_kg = "Kg0" in mats
-    Pr, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
-    Pa, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
+    _, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
+    _, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
     S_radial, S_axial = float(wr.sum()), float(wa.sum())
     bnodes = np.unique(mesh["boundary_edges"].values)
-    path = face_path(mesh)
     contact = int(mesh.attrs["contact_node"])
     web_centre = int(mesh.attrs.get("web_centre_node", contact))
-    shape = (len(harmonics), count)
-    out = {k: np.zeros(shape) for k in ("f0",)}
-    gyro, cent, geom = (np.zeros((*shape, count), complex) for _ in range(3))
-    gram_r, gram_a = np.zeros((*shape, count)), np.zeros((*shape, count))
-    contact_shape = np.zeros((*shape, 2))
-    point_shape = np.zeros((*shape, 2, 3), complex)
-    boundary = np.zeros((len(harmonics), bnodes.size, 3, count))
-    kinetic = np.zeros((*shape, 3))
-    circles = np.full(shape, -1, dtype=np.int64)
-    for i, n in enumerate(harmonics):
-        f, vecs = solved[n]
-        phi = _mass_normalise(vecs[:, :count], M)
-        out["f0"][i] = f[:count]
-        gyro[i] = hermitian_projection(G, phi)
-        cent[i] = hermitian_projection(Bc, phi)
-        if has_kg:
-            geom[i] = hermitian_projection(fe.geometric_stiffness(mats, n=n), phi)
-        for gram, P, w, area in ((gram_r, Pr, wr, S_radial), (gram_a, Pa, wa, S_axial)):
-            un = P @ phi
-            gram[i] = (un.T * w) @ un / area if area > 0 else 0.0
-        nodal = phi.reshape(-1, 3, count)
-        contact_shape[i] = nodal[contact][[0, 2]].T
-        for p, node in enumerate((contact, web_centre)):
-            point_shape[i, :, p] = (nodal[node] * np.array([1, 1j, 1])[:, None]).T
-        boundary[i] = nodal[bnodes]
-        kinetic[i] = np.einsum("ncm,ncm->mc", nodal, (M @ phi).reshape(-1, 3, count))
-        if path.size:
-            circles[i] = nodal_circles(nodal[path, 2])
+    out = {"f0": np.stack([solved[n][0][:count] for n in harmonics])}
+
+    def stacked(name):
+        return np.stack([solved[n][1][name] for n in harmonics])
+
+    gyro, cent, geom = (stacked(k) for k in ("gyroscopic", "centrifugal", "geometric_stiffness"))
+    gram_r, gram_a = stacked("surface_gram_radial"), stacked("surface_gram_axial")
+    contact_shape, point_shape = stacked("contact_shape"), stacked("point_shape")
+    boundary, kinetic = stacked("boundary_shape"), stacked("kinetic_fraction")
+    circles = stacked("nodal_circles").astype(np.int64)
     label = LABELS[np.argmax(kinetic, axis=-1)]
     circles[label != "axial"] = -1
     below = out["f0"] < fmax
