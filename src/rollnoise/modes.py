@@ -199,6 +199,32 @@ def _solve_task(n: int, k: int, wheel: str, data=None):
     return f, project_harmonic(mesh, mats, n, vecs[:, :k]), [str(w.message) for w in caught]
 
 
+def _single_blas_thread() -> None:
+    """Limit every loaded OpenBLAS (numpy's and scipy's copies) to one thread (worker
+    initialiser): with one process per core, BLAS threads only oversubscribe the cores (measured
+    on the wheelset: 236 s CPU and 189 s wall with 2 BLAS threads per worker, 101 s and 121 s
+    with 1). Best effort: libraries without the symbol are left alone."""
+    import ctypes
+
+    try:
+        with open("/proc/self/maps") as maps:
+            paths = {line.split()[-1] for line in maps if "openblas" in line.lower()}
+    except OSError:
+        return
+    names = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
+             "openblas_set_num_threads64_", "openblas_set_num_threads")
+    for path in paths:
+        try:
+            library = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for name in names:
+            function = getattr(library, name, None)
+            if function is not None:
+                function(1)
+                break
+
+
 def _map_harmonics(task, harmonics, data, workers: int, *args) -> dict:
     """{n: task(n, *args)} over the harmonics, in ``workers`` forked processes if > 1.
 
@@ -213,7 +239,8 @@ def _map_harmonics(task, harmonics, data, workers: int, *args) -> dict:
     _WORKER_DATA = data
     try:
         with ProcessPoolExecutor(min(workers, len(harmonics)),
-                                 mp_context=multiprocessing.get_context("fork")) as pool:
+                                 mp_context=multiprocessing.get_context("fork"),
+                                 initializer=_single_blas_thread) as pool:
             futures = {n: pool.submit(task, n, *args) for n in harmonics}
             return {n: future.result() for n, future in futures.items()}
     finally:
