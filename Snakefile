@@ -16,6 +16,7 @@ include: "workflow/rules/modes.smk"
 include: "workflow/rules/campbell.smk"
 include: "workflow/rules/mobility.smk"
 include: "workflow/rules/track.smk"
+include: "workflow/rules/radiation.smk"
 
 
 rule all:
