@@ -1,0 +1,358 @@
+"""Wheel/rail interaction and wheel response to roughness (paper eqs. 30–35, §3, §5.3).
+
+Contact forces (eq. 30), per unit roughness amplitude R and per frequency,
+
+    f_c = [Y_w + Y_r + Y_c]⁻¹ {iωR, 0}ᵀ,
+
+with the 2×2 (vertical, lateral) wheel (rigid body included), rail and contact mobilities. The
+wheel's modal velocity amplitudes of signed harmonic n follow from the pole–residue model of
+:mod:`rollnoise.mobility` (eq. 31 in modal form):
+
+    q̇_n(ω) = iω_v Σ_k r_k (l_k · f_c) / (iω − λ_k),      ω_v = ω + offset_n,
+
+(``velocity_frequency_offset`` = nΩ for ``moving_load_rotating_frame``, whose harmonic-n response
+is also *assigned* to the wheel-frame frequency ω_v, §5.3; 0 otherwise).
+
+Sign conventions. All 2×2 matrices are in one set of global axes: *vertical* positive downwards
+(= the wheel's radial outward direction at the contact, ``mobility`` direction ``radial``) and
+*lateral* positive along the wheel's +z (``axial``; away from the wheelset centre, i.e. towards
+the field side, for our profiles). f_c is the force the wheel exerts on the rail; the rail gets
++f_c, the wheel −f_c, and compatibility of the velocities (wheel − rail − contact deformation =
+roughness velocity) gives eq. (30) with the plain sum of the three matrices, because a driving-
+point or cross mobility is unchanged when force and response are flipped together. The wheel's
+cross terms (modal and rigid body, ``mobility.rigid_body_inverse_mass``) are derived in these
+axes. The rail's cross term is the scaled geometric average c√(Y_v Y_l) of
+:mod:`rollnoise.track`, whose sign is not defined by that model: we assume it is given in the
+same axes (``rail_cross_sign = +1``); −1 flips it (the lateral axis of the rail reversed).
+The overall sign of f_c (and of the wheel force) is irrelevant for mean squares.
+
+Mean squares (time and space averages, eqs. 32–35). With the roughness spectral density G_r(f)
+(m²/Hz, a mean square per Hz, so |R|² → 2 G_r df), the normal velocity of a radiating surface
+with Gram matrix Γ (modes.surface_gram_*: (1/S)∫ψ_iψ_j dS) has the mean-square density
+
+    n = 0:                 G_r q̇₀ᴴ Γ q̇₀                           (eq. 32)
+    rotating models:       G_r (q̇₊ₙᴴ Γ q̇₊ₙ + q̇₋ₙᴴ Γ q̇₋ₙ)            (eq. 33, as meant)
+    ``nonrotating``:       G_r ½ (q̇₊ₙ + q̇₋ₙ)ᴴ Γ (q̇₊ₙ + q̇₋ₙ)          (eq. 35)
+
+per unit roughness amplitude q̇. (Eq. 32's |v|²/2 with |R|² = 2G_r df.) The ±n modal amplitudes
+are both relative to the same real normal shapes ψ (tilde form: ũ_r, ũ_z are equal for ±n), so
+the coherent sum is a sum of modal amplitudes. Point values use the physical shape φ_p
+(modes.point_shape, conj for −n) instead of Γ: G_r |φ_pᵀ q̇|².
+
+Kernel. Per model, harmonic and frequency chunk: P = 1/(iω − λ_k) (freq × pole), scaled by the
+modal force l_k·f_c (an element-wise product), times the residues projected once through a
+factor of every quadratic form (Γ = L Lᵀ by a symmetric eigen-decomposition, and the two point
+shapes): Q = (P ∘ (F lᵀ)) @ (r Φ), one matrix product per (n, chunk); the mean squares are
+|Q|² summed over the factor's columns, integrated into bands by the sparse energy-conserving
+weights of :mod:`rollnoise.bands`. With ``keep_modal`` the band cross-spectral matrices of q̇
+(for the modal radiation resistance) are accumulated as well.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import xarray as xr
+
+from rollnoise import bands, mobility, roughness
+
+COMPONENTS = ("radial", "axial")
+POINTS = ("contact", "web_centre")
+#: the component of each output point (Fig 11: radial at the contact, axial at the web centre)
+POINT_COMPONENT = {"contact": "radial", "web_centre": "axial"}
+COHERENT_MODELS = ("nonrotating",)
+
+
+# ----------------------------------------------------------------------------- eq. (30)
+def rail_in_wheel_axes(y_rail: np.ndarray, cross_sign: float = 1.0) -> np.ndarray:
+    """Rail mobility (freq, 2, 2) in the global (vertical down, lateral +z) axes (module doc)."""
+    if cross_sign not in (1.0, -1.0, 1, -1):
+        raise ValueError(f"rail_cross_sign must be +1 or -1, got {cross_sign}")
+    out = np.array(y_rail, dtype=complex, copy=True)
+    out[:, 0, 1] *= cross_sign
+    out[:, 1, 0] *= cross_sign
+    return out
+
+
+def contact_forces(frequency, y_wheel, y_rail, y_contact, roughness_amplitude=1.0):
+    """Contact forces f_c (…, freq, 2) of eq. (30): [Y_w + Y_r + Y_c] f_c = {iωR, 0}ᵀ.
+
+    ``y_wheel`` (…, freq, 2, 2) may carry leading dims (e.g. model); ``y_rail`` and
+    ``y_contact`` are (freq, 2, 2). Solved in closed form (2×2 adjugate), per unit R by default.
+    """
+    iw = 2j * np.pi * np.asarray(frequency, dtype=float)
+    y = np.asarray(y_wheel) + np.asarray(y_rail) + np.asarray(y_contact)
+    det = y[..., 0, 0] * y[..., 1, 1] - y[..., 0, 1] * y[..., 1, 0]
+    rhs = iw * roughness_amplitude / det
+    return np.stack([y[..., 1, 1] * rhs, -y[..., 1, 0] * rhs], axis=-1)
+
+
+def blocked_wheel_forces(frequency, y_rail, y_contact, roughness_amplitude=1.0):
+    """Eq. (30) with Y_w = 0 (a rigid, fixed wheel): f_c = [Y_r + Y_c]⁻¹ {iωR, 0}ᵀ."""
+    return contact_forces(frequency, np.zeros_like(np.asarray(y_rail)), y_rail, y_contact,
+                          roughness_amplitude)
+
+
+# ----------------------------------------------------------------------------- inputs
+def gram_factor(gram: np.ndarray, rtol: float = 1e-13) -> np.ndarray:
+    """L (mode, rank) with L Lᵀ = Γ for a real symmetric PSD Gram matrix (eigen-decomposition;
+    eigenvalues below rtol·max, i.e. round-off, are dropped)."""
+    gram = 0.5 * (np.asarray(gram) + np.asarray(gram).T).real
+    values, vectors = np.linalg.eigh(gram)
+    keep = values > rtol * max(values.max(initial=0.0), 0.0)
+    if not keep.any():
+        return np.zeros((gram.shape[0], 1))
+    return vectors[:, keep] * np.sqrt(values[keep])
+
+
+@dataclass(frozen=True)
+class WheelOutputs:
+    """Quadratic forms evaluated on the wheel for each n ≥ 0 (from modes.nc).
+
+    ``factors[c][n]`` (mode, rank): Gram factors of component c (radial: tread, axial: web +
+    rim faces); ``points[n]`` (mode, point): the physical shape of each point's component
+    (+n; −n uses its conjugate).
+    """
+
+    n: np.ndarray
+    factors: dict
+    points: dict
+    areas: dict
+
+
+def wheel_outputs(modes: xr.Dataset) -> WheelOutputs:
+    """Gram factors and point shapes of modes.nc (docs/architecture.md, modes contract)."""
+    missing = [v for v in ("surface_gram_radial", "surface_gram_axial", "point_shape")
+               if v not in modes]
+    if missing:
+        raise ValueError(f"modes: missing {', '.join(missing)}; rebuild modes.nc with "
+                         "rollnoise.modes (modes contract in docs/architecture.md)")
+    n_values = modes["n"].values.astype(int)
+    factors = {c: {int(n): gram_factor(modes[f"surface_gram_{c}"].sel(n=n).values)
+                   for n in n_values} for c in COMPONENTS}
+    ps = modes["point_shape"]
+    points = {}
+    for n in n_values:
+        cols = [ps.sel(n=n, point=p, component=POINT_COMPONENT[p]).values for p in POINTS]
+        points[int(n)] = np.stack(cols, axis=-1).astype(complex)
+    areas = {c: float(modes.attrs.get(f"S_{c}", np.nan)) for c in COMPONENTS}
+    return WheelOutputs(n=n_values, factors=factors, points=points, areas=areas)
+
+
+def roughness_density(frequency, speed_kmh: float, rough: xr.Dataset,
+                      contact_filter: xr.Dataset) -> np.ndarray:
+    """Filtered combined roughness density G_r (m²/Hz) on the grid at the train speed.
+
+    Band mean squares of ``roughness.nc`` times the contact filter |H|² (``filter_db``), spread
+    over the grid bins the band's wavelengths map to (roughness.frequency_density).
+    """
+    if not np.allclose(rough["wavelength_centre"].values,
+                       contact_filter["wavelength_centre"].values, rtol=1e-9):
+        raise ValueError("roughness.nc and contact_filter.nc have different wavelength bands "
+                         "(config roughness.wavelength_min_m/max_m); rebuild both")
+    filtered = rough["mean_square"].values * 10.0 ** (contact_filter["filter_db"].values / 10)
+    return roughness.frequency_density(frequency, speed_kmh / 3.6,
+                                       rough["wavelength_lower"].values,
+                                       rough["wavelength_upper"].values, filtered)
+
+
+def analysis_bands(frequency) -> dict:
+    """One-third-octave bands 10 Hz–10 kHz (nominal) that overlap the grid."""
+    frequency = np.asarray(frequency, dtype=float)
+    b = bands.third_octave_bands(10.0, 10000.0)
+    keep = (b["upper"] > frequency[0]) & (b["lower"] < frequency[-1])
+    return {k: v[keep] for k, v in b.items()}
+
+
+def _weights(frequency, lower, upper, shift_hz: float = 0.0) -> sp.csr_matrix:
+    """Band weights of the bins at |f + shift| (negative frequencies fold onto |f|)."""
+    shifted = np.asarray(frequency) + shift_hz
+    w = bands.band_weights(shifted, lower, upper)
+    if shifted[0] - 0.5 * (shifted[1] - shifted[0]) < 0:
+        w = w + bands.band_weights(shifted, -np.asarray(upper), -np.asarray(lower))
+    return w.tocsr()
+
+
+# ----------------------------------------------------------------------------- kernel
+def _harmonic_terms(mob: xr.Dataset, model: str, n: int):
+    sel = mob.sel(model=model, n=n)
+    return (sel["poles"].values, sel["modal_residue"].values, sel["force_residue"].values,
+            float(sel["velocity_frequency_offset"].values))
+
+
+def pole_weights(poles, left, offset: float, frequency, force) -> np.ndarray:
+    """c_k(ω) = iω_v (l_k · f)/(iω − λ_k) (freq, pole): q̇ = c @ r (module doc).
+
+    ``force`` (freq, 2): the force on the wheel per direction (radial, axial); ``offset``: the
+    velocity frequency offset (rad/s), ω_v = ω + offset.
+    """
+    iw = 2j * np.pi * np.asarray(frequency, dtype=float)
+    c = (np.asarray(force) @ np.asarray(left).T) / (iw[:, None] - np.asarray(poles)[None, :])
+    c *= (iw + 1j * offset)[:, None]
+    return c
+
+
+def harmonic_velocity(mob: xr.Dataset, model: str, n: int, frequency, force) -> np.ndarray:
+    """Modal velocity amplitudes q̇_n (freq, mode) of signed n for the wheel force ``force``."""
+    poles, right, left, offset = _harmonic_terms(mob, model, int(n))
+    return pole_weights(poles, left, offset, frequency, force) @ right
+
+
+def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contact,
+                   density=None, models: Sequence[str] | None = None, chunk: int = 10000,
+                   keep_modal: bool = False, band_set: Mapping | None = None,
+                   rail_cross_sign: float = 1.0) -> xr.Dataset:
+    """Band-integrated contact forces and wheel mean-square velocities of every model.
+
+    ``frequency``: the uniform analysis grid (Hz); ``y_rail``, ``y_contact``: (freq, 2, 2) on
+    it (track.rail_mobility_matrix, contact.contact_mobility_from_dataset); ``density``: the
+    roughness density G_r (m²/Hz) on the grid (None: 1 m²/Hz, the per-unit-roughness transfer).
+    Memory is bounded by ``chunk`` frequencies × poles; nothing of size (model, n, mode, freq)
+    is formed. Returns (model, band[, n, component | point | direction]) variables, module doc.
+    """
+    frequency = np.asarray(frequency, dtype=float)
+    nf = frequency.size
+    if np.shape(y_rail) != (nf, 2, 2) or np.shape(y_contact) != (nf, 2, 2):
+        raise ValueError("track.nc: rail/contact mobilities are not on the analysis frequency "
+                         "grid (config frequency); rebuild track.nc")
+    if list(mob["direction"].values) != list(COMPONENTS):
+        raise ValueError(f"mobility: directions must be {COMPONENTS}, got "
+                         f"{list(mob['direction'].values)}")
+    models = mobility.check_models(list(models) if models is not None
+                                   else [str(m) for m in mob["model"].values])
+    density = np.ones(nf) if density is None else np.asarray(density, dtype=float)
+    if density.shape != (nf,) or np.any(density < 0) or not np.all(np.isfinite(density)):
+        raise ValueError("roughness density must be finite, >= 0 and on the frequency grid")
+    band_set = dict(band_set) if band_set is not None else analysis_bands(frequency)
+    lower, upper = band_set["lower"], band_set["upper"]
+    nb = lower.size
+    out = wheel_outputs(modes)
+    signed = [int(v) for v in mob["n"].values]
+    n_abs = sorted({abs(n) for n in signed})
+    missing = [n for n in n_abs if n not in out.factors["radial"]]
+    if missing:
+        raise ValueError(f"modes.nc lacks harmonics {missing} of the mobility dataset")
+    y_rail = rail_in_wheel_axes(y_rail, rail_cross_sign)
+    nm, nn = len(models), len(n_abs)
+    nmode = mob.sizes["mode"]
+    ms = np.zeros((2, nm, nn, nb, len(COMPONENTS)))      # [with roughness, per unit]
+    point = np.zeros((2, nm, nn, nb, len(POINTS)))
+    force = np.zeros((nm, nb, 2))
+    force_transfer = np.zeros((nm, nb, 2))
+    modal = np.zeros((nm, nn, nb, nmode, nmode), complex) if keep_modal else None
+
+    # per (model, |n|, sign): poles, residues projected through [L_radial, L_axial, points]
+    projections = {n: np.concatenate([out.factors["radial"][n], out.factors["axial"][n],
+                                      out.points[n]], axis=1) for n in n_abs}
+    split = {n: np.cumsum([out.factors["radial"][n].shape[1],
+                           out.factors["axial"][n].shape[1]]) for n in n_abs}
+    for i, model in enumerate(models):
+        coherent = model in COHERENT_MODELS
+        terms = {}
+        for n in signed:
+            poles, right, left, offset = _harmonic_terms(mob, model, n)
+            proj = projections[abs(n)]
+            if n < 0:
+                proj = np.concatenate([proj[:, :split[abs(n)][1]],
+                                       np.conj(proj[:, split[abs(n)][1]:])], axis=1)
+            terms[n] = (poles, right @ proj, left, offset, right)
+        mob_model = mob.sel(model=[model])
+        for start in range(0, nf, chunk):
+            sl = slice(start, min(start + chunk, nf))
+            f = frequency[sl]
+            g = density[sl]
+            y_w = mobility.sample(mob_model, f, chunk=1024).values[0]      # (F, 2, 2)
+            fc = contact_forces(f, y_w, y_rail[sl], y_contact[sl])           # (F, 2)
+            w0 = _weights(f, lower, upper)
+            force_transfer[i] += w0 @ (np.abs(fc) ** 2)
+            force[i] += w0 @ (np.abs(fc) ** 2 * g[:, None])
+            for j, na in enumerate(n_abs):
+                pair = [s * na for s in ((1, -1) if na else (1,)) if s * na in terms]
+                q_list, h_list, w_list = [], [], []
+                for n in pair:
+                    poles, proj_res, left, offset, right = terms[n]
+                    # −f_c acts on the wheel; the sign drops out of every mean square
+                    c = pole_weights(poles, left, offset, f, fc)               # (F, pole)
+                    q_list.append(c @ proj_res)                                # (F, cols)
+                    if keep_modal:
+                        h_list.append(c @ right)                               # (F, mode)
+                    w_list.append(w0 if offset == 0 else
+                                  _weights(f, lower, upper, offset / (2 * np.pi)))
+                if coherent and len(pair) == 2:
+                    q_list = [(q_list[0] + q_list[1]) / np.sqrt(2)]
+                    h_list = [(h_list[0] + h_list[1]) / np.sqrt(2)] if keep_modal else []
+                    w_list = [w_list[0]]
+                for k, (q, w) in enumerate(zip(q_list, w_list, strict=True)):
+                    power = np.abs(q) ** 2
+                    cum = np.concatenate([[0], split[na], [q.shape[1]]])
+                    for u, pw in enumerate((power * g[:, None], power)):
+                        per_col = w @ pw                                       # (band, cols)
+                        ms[u, i, j, :, 0] += per_col[:, cum[0]:cum[1]].sum(1)
+                        ms[u, i, j, :, 1] += per_col[:, cum[1]:cum[2]].sum(1)
+                        point[u, i, j] += per_col[:, cum[2]:]
+                    if keep_modal:
+                        _accumulate_cross(modal[i, j], h_list[k], g, w)
+    return _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
+                             out, mob)
+
+
+def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w: sp.csr_matrix):
+    """target[b] += Σ_f w[b, f] g_f h_f h_fᴴ (band cross-spectral matrices, mode × mode)."""
+    for b in range(w.shape[0]):
+        lo, hi = w.indptr[b], w.indptr[b + 1]
+        if hi == lo:
+            continue
+        cols = w.indices[lo:hi]
+        a = h[cols] * np.sqrt(w.data[lo:hi] * g[cols])[:, None]
+        target[b] += a.T @ a.conj()
+
+
+def _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal, out,
+                      mob) -> xr.Dataset:
+    coords = {
+        "model": list(models), "n": ("n", np.asarray(n_abs), {
+            "long_name": "nodal diameters |n| (+n and -n combined, eqs. 32-35)", "units": "1"}),
+        "band": ("band", band_set["nominal"], {"units": "Hz",
+                                               "long_name": "one-third-octave band (nominal)"}),
+        "band_centre": ("band", band_set["centre"], {"units": "Hz", "long_name": "exact centre"}),
+        "band_lower": ("band", band_set["lower"], {"units": "Hz", "long_name": "lower edge"}),
+        "band_upper": ("band", band_set["upper"], {"units": "Hz", "long_name": "upper edge"}),
+        "component": list(COMPONENTS), "point": list(POINTS),
+        "direction": ["vertical", "lateral"],
+    }
+    ds = xr.Dataset(coords=coords)
+    ds["mean_square_velocity"] = (("model", "n", "band", "component"), ms[0], {
+        "units": "m2 s-2", "long_name": "band mean-square normal velocity, averaged over time, "
+        "circumference and the radiating surface (radial: tread; axial: web and rim faces)"})
+    ds["point_mean_square_velocity"] = (("model", "n", "band", "point"), point[0], {
+        "units": "m2 s-2", "long_name": "band mean-square velocity averaged over time and "
+        "circumference at the point's radius: radial at the contact, axial at the web centre"})
+    ds["mean_square_velocity_transfer"] = (("model", "n", "band", "component"), ms[1], {
+        "units": "m2 s-2 m-2 Hz", "long_name": "mean_square_velocity per unit roughness "
+        "density (G_r = 1 m2/Hz over the band)"})
+    ds["point_mean_square_velocity_transfer"] = (("model", "n", "band", "point"), point[1], {
+        "units": "m2 s-2 m-2 Hz", "long_name": "point_mean_square_velocity per unit roughness "
+        "density (G_r = 1 m2/Hz over the band)"})
+    ds["contact_force"] = (("model", "band", "direction"), force, {
+        "units": "N2", "long_name": "band mean-square contact force (eq. 30)"})
+    ds["contact_force_transfer"] = (("model", "band", "direction"), force_transfer, {
+        "units": "N2 m-2 Hz", "long_name": "contact_force per unit roughness density "
+        "(G_r = 1 m2/Hz over the band; eq. 30)"})
+    if modal is not None:
+        ds["modal_velocity_cross_spectrum"] = (
+            ("model", "n", "band", "mode", "mode2"), modal, {
+                "units": "kg-1 m2 s-2", "long_name": "band cross-spectral matrix M of modal "
+                "velocities, ±n combined: <v2> = tr(Gram M), W = 2 Re tr(R_n M)"})
+        ds = ds.assign_coords(mode=mob["mode"].values, mode2=mob["mode"].values)
+    ds.attrs.update(
+        speed_kmh=float(mob.attrs.get("speed_kmh", np.nan)),
+        omega=float(mob.attrs.get("omega", np.nan)),
+        S_radial=out.areas["radial"], S_axial=out.areas["axial"],
+        combination="nonrotating: coherent (eq. 35); other models: incoherent (eq. 33)",
+        frame_assignment="moving_load_rotating_frame: harmonic n assigned to f + n Omega/2pi "
+                         "(negative frequencies folded onto |f|)",
+        axes="vertical downward (= wheel radial outward), lateral = wheel +z")
+    return ds

@@ -1,0 +1,192 @@
+"""Sound power of the wheel per band, harmonic and component (paper eq. 36), SWL and LWA.
+
+Two radiation models (config ``radiation.model``):
+
+- ``efficiency`` — eq. (36): W_n,c = ρ0 c0 σ_c,n S_c ⟨v_c,n²⟩ per band, with the band
+  mean-square normal velocity ⟨v²⟩ of the radiating surface (response stage) and the per-n
+  efficiency σ at the band's exact centre frequency (BEM ``radiation.nc`` or a user table);
+  components ``radial`` (tread, S_r) and ``axial`` (web + rim faces, S_z).
+- ``modal`` — W_n = 2 Re tr(R_n M_n) per band, with R_n the modal radiation resistance at the
+  band centre (W = q̇ᴴ R_n q̇ for e^{inθ} amplitudes) and M_n the band cross-spectral matrix of
+  the modal velocities (response stage, ±n combined; the factor 2 turns a mean-square density
+  into squared amplitudes, |R|² = 2 G_r df); one component ``total`` (whole surface).
+
+SWL in dB re 1e-12 W. The overall A-weighted level LWA is the energetic sum of the A-weighted
+bands whose upper edge lies inside the analysis range (10 Hz–10 kHz: the 10 Hz … 8 kHz bands,
+as the paper).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import xarray as xr
+
+from rollnoise import bands
+
+REFERENCE_POWER = 1e-12
+REFERENCE_MODEL = "eulerian"
+
+
+def level_db(power, reference: float = REFERENCE_POWER):
+    """10 log10(W / reference); zero power gives −inf only where it is exactly zero."""
+    if not isinstance(power, xr.DataArray):
+        power = np.asarray(power, dtype=float)
+    with np.errstate(divide="ignore"):
+        return 10.0 * np.log10(power / reference)
+
+
+def at_band_centres(data: xr.DataArray, centres) -> xr.DataArray:
+    """``data`` (…, frequency, …) at the band centres: exact match, else linear in log f."""
+    freq = data["frequency"].values
+    centres = np.asarray(centres, dtype=float)
+    idx = np.abs(np.log(freq[None, :] / centres[:, None])).argmin(axis=1)
+    if np.allclose(freq[idx], centres, rtol=1e-6):
+        out = data.isel(frequency=idx)
+    else:
+        out = data.interp(frequency=np.clip(centres, freq.min(), freq.max()), method="linear")
+    return out.rename(frequency="band").assign_coords(band=np.arange(centres.size))
+
+
+def efficiency_power(mean_square: xr.DataArray, sigma_radial: xr.DataArray,
+                     sigma_axial: xr.DataArray, areas: Mapping[str, float], rho0: float,
+                     c0: float) -> xr.DataArray:
+    """Eq. (36) per n, band and component: ρ0 c0 σ_c,n(f_b) S_c ⟨v_c,n²⟩_b (W).
+
+    ``mean_square`` (…, n, band, component); σ (n, band) already at the band centres.
+    """
+    sigma = xr.concat([sigma_radial, sigma_axial], dim="component").assign_coords(
+        component=["radial", "axial"])
+    sigma = sigma.sel(n=mean_square["n"].values).assign_coords(band=mean_square["band"].values)
+    area = xr.DataArray([areas["radial"], areas["axial"]], dims="component",
+                        coords={"component": ["radial", "axial"]})
+    return rho0 * c0 * sigma * area * mean_square.sel(component=["radial", "axial"])
+
+
+def modal_power(cross_spectrum: xr.DataArray, resistance: xr.DataArray) -> xr.DataArray:
+    """W_n = 2 Re tr(R_n M_n) per band (W), component ``total``; R at the band centres."""
+    res = resistance.sel(n=cross_spectrum["n"].values).assign_coords(
+        band=cross_spectrum["band"].values)
+    # tr(R M) = Σ_ij R_ij M_ji
+    m = cross_spectrum.rename(mode="mode2_", mode2="mode").rename(mode2_="mode2")
+    w = 2.0 * (res * m).sum(("mode", "mode2")).real
+    return w.expand_dims(component=["total"], axis=-1)
+
+
+def overall_bands(band_upper, max_hz: float, step_hz: float) -> np.ndarray:
+    """Bands in the overall level: upper edge inside the analysis grid (module doc)."""
+    return np.asarray(band_upper) <= max_hz + 0.5 * step_hz
+
+
+def a_weighted_overall(power_band: xr.DataArray, band_centre, include) -> xr.DataArray:
+    """LWA (dB re 1e-12 W): energetic sum over the ``include``d bands of A-weighted band power."""
+    gain = xr.DataArray(10.0 ** (bands.a_weighting(band_centre) / 10.0) * np.asarray(include),
+                        dims="band", coords={"band": power_band["band"].values})
+    return level_db((power_band * gain).sum("band"))
+
+
+def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiation_params: Mapping,
+                frequency_params: Mapping, areas: Mapping[str, float] | None = None,
+                wheel: str | None = None) -> xr.Dataset:
+    """SWL per (model, speed_kmh, band, n, component), band totals, LWA and differences.
+
+    ``responses``: response datasets of one wheel (one per speed); ``radiation``: radiation.nc
+    or a user efficiency table (sigma_radial/axial on (n, frequency)); ``areas``: S_radial and
+    S_axial (default: the response attributes, i.e. modes.nc).
+    """
+    model_kind = radiation_params.get("model", "efficiency")
+    if model_kind not in ("efficiency", "modal"):
+        raise ValueError(f"radiation.model: '{model_kind}' unknown; use efficiency or modal")
+    rho0 = float(radiation_params.get("air_density", 1.2))
+    c0 = float(radiation_params.get("sound_speed", 343.0))
+    if not responses:
+        raise ValueError("swl: no response datasets (config study.speeds_kmh is empty)")
+    responses = sorted(responses, key=lambda r: r.attrs["speed_kmh"])
+    first = responses[0]
+    centres = first["band_centre"].values
+    n_needed = first["n"].values
+    have = radiation["n"].values
+    if not set(n_needed) <= set(have):
+        raise ValueError(f"radiation: harmonics {sorted(set(n_needed) - set(have))} missing "
+                         "(config harmonics.max must match radiation.nc); rebuild radiation.nc")
+    powers = []
+    for resp in responses:
+        if model_kind == "efficiency":
+            ar = areas or {"radial": resp.attrs["S_radial"], "axial": resp.attrs["S_axial"]}
+            w = efficiency_power(resp["mean_square_velocity"],
+                                 at_band_centres(radiation["sigma_radial"], centres),
+                                 at_band_centres(radiation["sigma_axial"], centres), ar, rho0, c0)
+        else:
+            if "modal_velocity_cross_spectrum" not in resp:
+                raise ValueError("response: no modal_velocity_cross_spectrum; rerun the response "
+                                 "stage with radiation.model: modal")
+            w = modal_power(resp["modal_velocity_cross_spectrum"],
+                            at_band_centres(radiation["radiation_resistance"], centres))
+        powers.append(w.assign_coords(band=resp["band"].values))
+    speeds = [float(r.attrs["speed_kmh"]) for r in responses]
+    power = xr.concat(powers, dim=xr.DataArray(speeds, dims="speed_kmh", name="speed_kmh"))
+    power = power.transpose("model", "speed_kmh", "band", "n", "component")
+    band_power = power.sum(("n", "component"))
+    include = overall_bands(first["band_upper"].values, frequency_params["max_hz"],
+                            frequency_params["step_hz"])
+    lwa = a_weighted_overall(band_power, centres, include)
+    ds = xr.Dataset(coords={
+        "model": power["model"].values,
+        "speed_kmh": ("speed_kmh", speeds, {"units": "km/h", "long_name": "train speed"}),
+        "band": ("band", first["band"].values, first["band"].attrs),
+        "band_centre": ("band", centres, {"units": "Hz", "long_name": "exact band centre"}),
+        "n": ("n", n_needed, first["n"].attrs),
+        "component": power["component"].values,
+    })
+    ds["sound_power"] = (power.dims, power.values, {
+        "units": "W", "long_name": f"sound power per band, nodal diameter and component "
+        f"({'eq. 36' if model_kind == 'efficiency' else 'modal radiation resistance'})"})
+    ds["swl"] = (power.dims, level_db(power.values), {
+        "units": "dB re 1e-12 W", "long_name": "sound power level per band, n and component"})
+    ds["swl_band"] = (band_power.dims, level_db(band_power.values), {
+        "units": "dB re 1e-12 W", "long_name": "sound power level per band (all n, components)"})
+    ds["lwa"] = (lwa.dims, lwa.values, {
+        "units": "dB(A) re 1e-12 W", "long_name": "overall A-weighted sound power level"})
+    ds["band_in_overall"] = ("band", include.astype(np.int8), {
+        "units": "1", "long_name": "band included in the overall level (upper edge in range)"})
+    if REFERENCE_MODEL in ds["model"].values:
+        ref = ds.sel(model=REFERENCE_MODEL)
+        ds["swl_band_difference"] = (band_power.dims,
+                                     (ds["swl_band"] - ref["swl_band"]).transpose(
+                                         *band_power.dims).values, {
+            "units": "dB", "long_name": f"swl_band minus that of {REFERENCE_MODEL}"})
+        ds["lwa_difference"] = (lwa.dims, (ds["lwa"] - ref["lwa"]).transpose(*lwa.dims).values,
+                                {"units": "dB", "long_name": f"lwa minus that of "
+                                 f"{REFERENCE_MODEL}"})
+    ds.attrs.update(radiation_model=model_kind, air_density=rho0, sound_speed=c0,
+                    overall="energetic sum of A-weighted bands with upper edge <= "
+                            f"{frequency_params['max_hz']} Hz")
+    if wheel is not None:
+        ds.attrs["wheel"] = wheel
+    return ds
+
+
+def study_dataset(per_wheel: Mapping[str, xr.Dataset]) -> xr.Dataset:
+    """Study-level SWL: the wheels' datasets concatenated along ``wheel``."""
+    names = list(per_wheel)
+    parts = [per_wheel[w].drop_vars("band_in_overall") for w in names]
+    ds = xr.concat(parts, dim=xr.DataArray(names, dims="wheel", name="wheel"),
+                   join="outer", combine_attrs="drop_conflicts")
+    ds["band_in_overall"] = per_wheel[names[0]]["band_in_overall"]
+    return ds
+
+
+def overall_table(study: xr.Dataset):
+    """Rows (wheel, model, speed_kmh, LWA) as a pandas DataFrame."""
+    df = study["lwa"].to_dataframe(name="LWA").reset_index()
+    return df[["wheel", "model", "speed_kmh", "LWA"]].round({"LWA": 3})
+
+
+def difference_table(study: xr.Dataset):
+    """Rows (wheel, model, speed_kmh, LWA, LWA_eulerian, difference_dB) for every model."""
+    df = study["lwa"].to_dataframe(name="LWA").reset_index()
+    ref = study["lwa"].sel(model=REFERENCE_MODEL).to_dataframe(name="LWA_eulerian").reset_index()
+    df = df.merge(ref[["wheel", "speed_kmh", "LWA_eulerian"]], on=["wheel", "speed_kmh"])
+    df["difference_dB"] = df["LWA"] - df["LWA_eulerian"]
+    return df[["wheel", "model", "speed_kmh", "LWA", "LWA_eulerian", "difference_dB"]].round(3)

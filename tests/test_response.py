@@ -1,0 +1,220 @@
+"""Wheel response in bands (eqs. 31-35) and sound power (eq. 36): conservation, limits, scaling."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from ring_modes import ring_modes, ring_parameters
+from rollnoise import bands, interaction as ia, mobility as mb, soundpower as sw
+from test_interaction import _direct_modal_velocity
+
+DAMPING = {"n0": 1e-3, "n1": 1e-2, "n_ge2": 1e-4}
+RNG = np.random.default_rng(3)
+FREQ = np.arange(20.0, 3000.0, 0.5)           # a short grid for speed; the kernel is the same
+N_MAX = 4
+
+
+def _with_outputs(modes):
+    """The ring Dataset with the response-stage variables of the modes contract: a radial
+    'surface' (the contact radial shape) and an axial one (axial shape plus a radial part)."""
+    phi = modes["contact_shape"].transpose("n", "mode", "direction").values
+    r, z = phi[..., 0], phi[..., 1]
+    modes = modes.copy()
+    modes["surface_gram_radial"] = (("n", "mode", "mode2"), r[:, :, None] * r[:, None, :],
+                                    {"units": "kg-1", "long_name": "Gram"})
+    modes["surface_gram_axial"] = (("n", "mode", "mode2"),
+                                   z[:, :, None] * z[:, None, :]
+                                   + 0.25 * r[:, :, None] * r[:, None, :],
+                                   {"units": "kg-1", "long_name": "Gram"})
+    ps = np.zeros(phi.shape[:2] + (2, 3), complex)
+    ps[:, :, 0, 0] = r
+    ps[:, :, 1, 2] = z
+    modes["point_shape"] = (("n", "mode", "point", "component"), ps,
+                            {"units": "kg-1/2", "long_name": "point shapes"})
+    modes = modes.assign_coords(point=["contact", "web_centre"])
+    modes.attrs.update(S_radial=0.2, S_axial=0.6)
+    return modes
+
+
+@pytest.fixture(scope="module")
+def ring():
+    return _with_outputs(ring_modes(ring_parameters(coupling=0.3), n_max=N_MAX))
+
+
+def _track(nf, seed=0):
+    rng = np.random.default_rng(seed)
+    w = 2 * np.pi * FREQ[:nf]
+    y_r = np.zeros((nf, 2, 2), complex)
+    y_r[:, 0, 0] = 1e-4 / (1 + 1j * w / 2000) * (1 + 0.2j)
+    y_r[:, 1, 1] = 2e-4 / (1 + 1j * w / 1000) * (1 + 0.3j)
+    y_r[:, 0, 1] = y_r[:, 1, 0] = 0.2 * np.sqrt(y_r[:, 0, 0] * y_r[:, 1, 1])
+    y_c = np.zeros((nf, 2, 2), complex)
+    y_c[:, 0, 0] = 1j * w / 1.1e9
+    y_c[:, 1, 1] = 1j * w / 0.9e9 + 1 / (1e5 * (1 + rng.uniform()))
+    return y_r, y_c
+
+
+def _bands_covering(freq, edges):
+    step = freq[1] - freq[0]
+    edges = np.asarray(edges, float)
+    edges[-1] = max(edges[-1], freq[-1] + step / 2)
+    return {"lower": edges[:-1], "upper": edges[1:], "nominal": np.sqrt(
+        np.maximum(edges[:-1], 1) * edges[1:]), "centre": np.sqrt(np.maximum(edges[:-1], 1)
+                                                                  * edges[1:])}
+
+
+def _narrowband_reference(modes, mob, speed, model, freq, y_r, y_c, density):
+    """Σ_f Δf × (eqs. 32-35 density) from direct eq. 27 solves, per (n, component), and the
+    contact forces from an independent 2x2 solve."""
+    step = freq[1] - freq[0]
+    y_w = mb.sample(mob.sel(model=[model]), freq).values[0]
+    rhs = np.stack([2j * np.pi * freq, 0 * freq], axis=-1)
+    f = np.linalg.solve(y_w + y_r + y_c, rhs[..., None])[..., 0]
+    total = np.zeros((N_MAX + 1, 2))
+    for na in range(N_MAX + 1):
+        vel = {s: _direct_modal_velocity(modes, speed, model, s * na, freq, -f)
+               for s in ((1, -1) if na else (1,))}
+        grams = [modes[f"surface_gram_{c}"].sel(n=na).values for c in ("radial", "axial")]
+        for c, gram in enumerate(grams):
+            def quad(v, gram=gram):
+                return np.einsum("fi,ij,fj->f", v.conj(), gram, v).real
+            if model == "nonrotating" and na:
+                nb = 0.5 * quad(vel[1] + vel[-1])                     # eq. (35)
+            else:
+                nb = sum(quad(v) for v in vel.values())               # eqs. (32), (33)
+            total[na, c] = np.sum(nb * density) * step
+    return total, np.sum(np.abs(f) ** 2 * density[:, None], axis=0) * step
+
+
+@pytest.mark.parametrize("model", ["nonrotating", "eulerian", "moving_load_rotating_frame"])
+def test_band_sum_equals_narrowband_integral(ring, model):
+    """Energy conservation of the band integration (incl. the frame shift), and the kernel
+    against direct eq. 27 solves: Σ_bands = Σ_f density Δf to 1e-10."""
+    speed = 200.0
+    freq = FREQ[:2000]
+    y_r, y_c = _track(freq.size)
+    density = RNG.uniform(0.5, 2.0, freq.size) * 1e-12
+    mob = mb.wheel_mobility(ring, speed, models=[model], damping=DAMPING)
+    band_set = _bands_covering(freq, [0.0, 31.0, 95.3, 400.0, 777.7, 1500.0])
+    res = ia.response_bands(mob, ring, freq, y_r, y_c, density, chunk=333, band_set=band_set)
+    ref, ref_force = _narrowband_reference(ring, mob, speed, model, freq, y_r, y_c, density)
+    got = res["mean_square_velocity"].sel(model=model).sum("band").values
+    np.testing.assert_allclose(got, ref, rtol=1e-10)
+    np.testing.assert_allclose(res["contact_force"].sel(model=model).sum("band").values,
+                               ref_force, rtol=1e-10)
+
+
+def _radiation(n_max, centres, sigma_r=None, sigma_z=None):
+    nb = len(centres)
+    sr = RNG.uniform(0.1, 1.0, (n_max + 1, nb)) if sigma_r is None else sigma_r
+    sz = RNG.uniform(0.1, 1.0, (n_max + 1, nb)) if sigma_z is None else sigma_z
+    return xr.Dataset({"sigma_radial": (("n", "frequency"), sr),
+                       "sigma_axial": (("n", "frequency"), sz)},
+                      coords={"n": np.arange(n_max + 1), "frequency": centres})
+
+
+def _responses(ring, speed, density, freq, models=mb.MODELS, keep_modal=False):
+    y_r, y_c = _track(freq.size)
+    mob = mb.wheel_mobility(ring, speed, models=models, damping=DAMPING)
+    band_set = ia.analysis_bands(freq)
+    return ia.response_bands(mob, ring, freq, y_r, y_c, density, chunk=2500,
+                             keep_modal=keep_modal, band_set=band_set)
+
+
+FREQ_PARAMS = {"min_hz": float(FREQ[0]), "max_hz": float(FREQ[-1]), "step_hz": 0.5}
+
+
+def test_zero_speed_every_model_equals_nonrotating(ring):
+    resp = _responses(ring, 1e-4, None, FREQ)
+    rad = _radiation(N_MAX, resp["band_centre"].values)
+    ds = sw.swl_dataset([resp], rad, {"model": "efficiency"}, FREQ_PARAMS)
+    swl = ds["swl_band"].isel(speed_kmh=0)
+    for model in mb.MODELS:
+        assert np.abs(swl.sel(model=model) - swl.sel(model="nonrotating")).max() < 0.01, model
+
+
+def test_doubling_roughness_adds_6_02_db_in_every_band(ring):
+    density = RNG.uniform(0.5, 2.0, FREQ.size) * 1e-12
+    r1 = _responses(ring, 300.0, density, FREQ)
+    r2 = _responses(ring, 300.0, 4 * density, FREQ)
+    rad = _radiation(N_MAX, r1["band_centre"].values)
+    d = [sw.swl_dataset([r], rad, {"model": "efficiency"}, FREQ_PARAMS) for r in (r1, r2)]
+    diff = (d[1]["swl_band"] - d[0]["swl_band"]).values
+    np.testing.assert_allclose(diff, 20 * np.log10(2), atol=1e-9)
+    np.testing.assert_allclose(d[1]["lwa"] - d[0]["lwa"], 20 * np.log10(2), atol=1e-9)
+
+
+def test_unit_roughness_times_spectrum_equals_full(ring):
+    """With a roughness density constant over each band, results = unit-roughness results ×
+    density (inertial-frame models; the rotating-frame model moves energy between bands)."""
+    b = ia.analysis_bands(FREQ)
+    level = RNG.uniform(1e-13, 1e-11, b["lower"].size)
+    density = level[np.clip(np.searchsorted(b["upper"], FREQ), 0, level.size - 1)]
+    step = FREQ[1] - FREQ[0]
+    straddle = np.any((b["lower"][None, :] > FREQ[:, None] - step / 2)
+                      & (b["lower"][None, :] < FREQ[:, None] + step / 2), axis=1)
+    unit = np.where(straddle, 0.0, 1.0)            # bins split by a band edge: left out
+    r_full = _responses(ring, 120.0, density * unit, FREQ)
+    r_unit = _responses(ring, 120.0, unit, FREQ)
+    lv = xr.DataArray(level, dims="band")
+    inertial = [m for m in mb.MODELS if m != "moving_load_rotating_frame"]
+    for name in ("mean_square_velocity", "point_mean_square_velocity", "contact_force"):
+        models = inertial if name != "contact_force" else list(mb.MODELS)
+        full = r_full[name].sel(model=models)
+        np.testing.assert_allclose(full.values, (r_unit[name].sel(model=models) * lv)
+                                   .transpose(*full.dims).values, rtol=1e-10, atol=0)
+    # the stored transfer is the result for G_r = 1 m2/Hz everywhere
+    r_one = _responses(ring, 120.0, None, FREQ)
+    for name in ("mean_square_velocity", "point_mean_square_velocity", "contact_force"):
+        np.testing.assert_allclose(r_full[f"{name}_transfer"].values, r_one[name].values,
+                                   rtol=1e-12)
+
+
+def test_modal_radiation_equals_eq36_when_r_is_the_gram_form(ring):
+    """R_n = ρ0c0σS(Γ_r + Γ_a)/2 with σ_r = σ_z, S_r = S_z turns the modal power into eq. 36."""
+    resp = _responses(ring, 200.0, RNG.uniform(0.5, 2, FREQ.size) * 1e-12, FREQ,
+                      keep_modal=True)
+    centres = resp["band_centre"].values
+    sigma = RNG.uniform(0.1, 1.0, (N_MAX + 1, centres.size))
+    rad = _radiation(N_MAX, centres, sigma, sigma)
+    area = 0.4
+    gram = (ring["surface_gram_radial"] + ring["surface_gram_axial"]).values
+    res = 1.2 * 343 * area * sigma[:, :, None, None] * gram[:, None] / 2
+    rad["radiation_resistance"] = (("n", "frequency", "mode", "mode2"), res.astype(complex))
+    eff = sw.swl_dataset([resp], rad, {"model": "efficiency"}, FREQ_PARAMS,
+                         areas={"radial": area, "axial": area})
+    mod = sw.swl_dataset([resp], rad, {"model": "modal"}, FREQ_PARAMS)
+    np.testing.assert_allclose(mod["sound_power"].sum("component").values,
+                               eff["sound_power"].sum("component").values, rtol=1e-10)
+
+
+def test_tiny_study_outputs_finite(ring):
+    speeds = [80.0, 350.0]
+    density = np.full(FREQ.size, 1e-12)
+    resp = [_responses(ring, v, density, FREQ) for v in speeds]
+    rad = _radiation(N_MAX, resp[0]["band_centre"].values)
+    ds = sw.swl_dataset(resp, rad, {"model": "efficiency"}, FREQ_PARAMS, wheel="ring")
+    for r in resp:
+        for v in r.data_vars:
+            assert np.all(np.isfinite(r[v].values)), v
+    for v in ("sound_power", "swl_band", "lwa", "lwa_difference"):
+        inside = ds[v].sel(band=ds["band"][ds["band_in_overall"] > 0]) if "band" in ds[v].dims \
+            else ds[v]
+        assert np.all(np.isfinite(inside.values)), v
+    study = sw.study_dataset({"ring": ds, "ring2": ds})
+    assert sw.overall_table(study).shape[0] == 2 * len(mb.MODELS) * len(speeds)
+    diff = sw.difference_table(study)
+    assert np.allclose(diff.loc[diff.model == "eulerian", "difference_dB"], 0)
+
+
+def test_a_weighted_overall_of_a_flat_spectrum():
+    """Independent check of LWA: equal band power P → 10 log10(P Σ 10^(A_b/10)/1e-12)."""
+    b = bands.third_octave_bands(10, 10000)
+    power = xr.DataArray(np.full(b["centre"].size, 1e-6), dims="band")
+    include = sw.overall_bands(b["upper"], 10000.0, 0.1)
+    assert include.sum() == b["centre"].size - 1           # up to the 8 kHz band
+    a = np.array([-70.4, -63.4, -56.7, -50.5, -44.7, -39.4, -34.6, -30.2, -26.2, -22.5, -19.1,
+                  -16.1, -13.4, -10.9, -8.6, -6.6, -4.8, -3.2, -1.9, -0.8, 0.0, 0.6, 1.0, 1.2,
+                  1.3, 1.2, 1.0, 0.5, -0.1, -1.1])           # IEC 61672-1 table, 10 Hz..8 kHz
+    expected = 10 * np.log10(1e-6 * np.sum(10 ** (a / 10)) / 1e-12)
+    assert abs(float(sw.a_weighted_overall(power, b["centre"], include)) - expected) < 0.02
