@@ -17,6 +17,7 @@ include: "workflow/rules/campbell.smk"
 include: "workflow/rules/mobility.smk"
 include: "workflow/rules/track.smk"
 include: "workflow/rules/radiation.smk"
+include: "workflow/rules/response.smk"
 
 
 rule all:

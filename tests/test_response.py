@@ -5,7 +5,10 @@ import pytest
 import xarray as xr
 
 from ring_modes import ring_modes, ring_parameters
-from rollnoise import bands, interaction as ia, mobility as mb, soundpower as sw
+from rollnoise import bands
+from rollnoise import interaction as ia
+from rollnoise import mobility as mb
+from rollnoise import soundpower as sw
 from test_interaction import _direct_modal_velocity
 
 DAMPING = {"n0": 1e-3, "n1": 1e-2, "n_ge2": 1e-4}

@@ -201,17 +201,35 @@ def harmonic_velocity(mob: xr.Dataset, model: str, n: int, frequency, force) -> 
     return pole_weights(poles, left, offset, frequency, force) @ right
 
 
+def _model_groups(mob: xr.Dataset, models: Sequence[str]) -> list[list[str]]:
+    """Models with bit-identical poles and residues (moving_load and its rotating-frame twin)
+    share one kernel evaluation; they differ only in velocity factor and band assignment."""
+    groups: list[list[str]] = []
+    for model in models:
+        sel = mob.sel(model=model)
+        for group in groups:
+            ref = mob.sel(model=group[0])
+            if all(np.array_equal(sel[v].values, ref[v].values)
+                   for v in ("poles", "modal_residue", "force_residue", "contact_residue")):
+                group.append(model)
+                break
+        else:
+            groups.append([model])
+    return groups
+
+
 def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contact,
                    density=None, models: Sequence[str] | None = None, chunk: int = 10000,
                    keep_modal: bool = False, band_set: Mapping | None = None,
-                   rail_cross_sign: float = 1.0) -> xr.Dataset:
+                   rail_cross_sign: float = 1.0, max_elements: int = 2_500_000) -> xr.Dataset:
     """Band-integrated contact forces and wheel mean-square velocities of every model.
 
     ``frequency``: the uniform analysis grid (Hz); ``y_rail``, ``y_contact``: (freq, 2, 2) on
     it (track.rail_mobility_matrix, contact.contact_mobility_from_dataset); ``density``: the
     roughness density G_r (m²/Hz) on the grid (None: 1 m²/Hz, the per-unit-roughness transfer).
-    Memory is bounded by ``chunk`` frequencies × poles; nothing of size (model, n, mode, freq)
-    is formed. Returns (model, band[, n, component | point | direction]) variables, module doc.
+    Memory is bounded: frequency chunks of at most ``chunk`` bins and ``max_elements`` complex
+    numbers in the (freq × all poles) matrix P; nothing of size (model, n, mode, freq) is
+    formed. Returns (model, band[, n, component | point | direction]) variables, module doc.
     """
     frequency = np.asarray(frequency, dtype=float)
     nf = frequency.size
@@ -243,58 +261,85 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     force = np.zeros((nm, nb, 2))
     force_transfer = np.zeros((nm, nb, 2))
     modal = np.zeros((nm, nn, nb, nmode, nmode), complex) if keep_modal else None
+    npole = mob.sizes["pole"]
+    chunk = int(max(64, min(chunk, max_elements // (len(signed) * npole))))
 
-    # per (model, |n|, sign): poles, residues projected through [L_radial, L_axial, points]
-    projections = {n: np.concatenate([out.factors["radial"][n], out.factors["axial"][n],
-                                      out.points[n]], axis=1) for n in n_abs}
-    split = {n: np.cumsum([out.factors["radial"][n].shape[1],
-                           out.factors["axial"][n].shape[1]]) for n in n_abs}
-    for i, model in enumerate(models):
-        coherent = model in COHERENT_MODELS
+    # per |n|: projection onto [L_radial, L_axial, point shapes]; a selector summing |.|² of the
+    # real-viewed columns into (radial, axial, contact, web_centre)
+    projections, selectors = {}, {}
+    for n in n_abs:
+        parts = [out.factors["radial"][n], out.factors["axial"][n], out.points[n]]
+        projections[n] = np.concatenate(parts, axis=1)
+        owner = np.concatenate([np.full(parts[0].shape[1], 0), np.full(parts[1].shape[1], 1),
+                                [2, 3]])
+        sel = np.zeros((2 * owner.size, 4))
+        sel[np.arange(2 * owner.size), np.repeat(owner, 2)] = 1.0
+        selectors[n] = sel
+    index = {m: i for i, m in enumerate(models)}
+    pole_slice = {n: slice(k * npole, (k + 1) * npole) for k, n in enumerate(signed)}
+    for group in _model_groups(mob, models):
+        lead = group[0]
+        sel_m = mob.sel(model=lead)
+        flat_poles = sel_m["poles"].values.reshape(-1)                      # (n·pole,)
+        flat_contact = sel_m["contact_residue"].values.reshape(-1, 4)       # (n·pole, 4)
+        inv_mass = mob["rigid_body_inverse_mass"].values.reshape(4)
         terms = {}
         for n in signed:
-            poles, right, left, offset = _harmonic_terms(mob, model, n)
+            poles, right, left, _ = _harmonic_terms(mob, lead, n)
             proj = projections[abs(n)]
-            if n < 0:
-                proj = np.concatenate([proj[:, :split[abs(n)][1]],
-                                       np.conj(proj[:, split[abs(n)][1]:])], axis=1)
-            terms[n] = (poles, right @ proj, left, offset, right)
-        mob_model = mob.sel(model=[model])
+            if n < 0:                                  # point shapes of −n: conjugate
+                proj = np.concatenate([proj[:, :-2], np.conj(proj[:, -2:])], axis=1)
+            terms[n] = (right @ proj, left, right)
+        offsets = {m: {n: float(mob["velocity_frequency_offset"].sel(model=m, n=n))
+                       for n in signed} for m in group}
         for start in range(0, nf, chunk):
             sl = slice(start, min(start + chunk, nf))
             f = frequency[sl]
+            iw = 2j * np.pi * f
             g = density[sl]
-            y_w = mobility.sample(mob_model, f, chunk=1024).values[0]      # (F, 2, 2)
-            fc = contact_forces(f, y_w, y_rail[sl], y_contact[sl])           # (F, 2)
+            kernel = np.subtract(iw[:, None], flat_poles[None, :])          # P = 1/(iω − λ)
+            np.reciprocal(kernel, out=kernel)
+            y_w = (kernel @ flat_contact) * iw[:, None] + inv_mass[None, :] / iw[:, None]
+            fc = contact_forces(f, y_w.reshape(-1, 2, 2), y_rail[sl], y_contact[sl])
             w0 = _weights(f, lower, upper)
-            force_transfer[i] += w0 @ (np.abs(fc) ** 2)
-            force[i] += w0 @ (np.abs(fc) ** 2 * g[:, None])
+            for m in group:
+                force_transfer[index[m]] += w0 @ (np.abs(fc) ** 2)
+                force[index[m]] += w0 @ (np.abs(fc) ** 2 * g[:, None])
             for j, na in enumerate(n_abs):
                 pair = [s * na for s in ((1, -1) if na else (1,)) if s * na in terms]
-                q_list, h_list, w_list = [], [], []
+                q_list, h_list = [], []
                 for n in pair:
-                    poles, proj_res, left, offset, right = terms[n]
-                    # −f_c acts on the wheel; the sign drops out of every mean square
-                    c = pole_weights(poles, left, offset, f, fc)               # (F, pole)
-                    q_list.append(c @ proj_res)                                # (F, cols)
+                    proj_res, left, right = terms[n]
+                    # modal force l_k·(−f_c) (sign irrelevant), velocity factor iω (inertial)
+                    c = kernel[:, pole_slice[n]] * ((fc * iw[:, None]) @ left.T)
+                    q_list.append(c @ proj_res)                                 # (F, cols)
                     if keep_modal:
-                        h_list.append(c @ right)                               # (F, mode)
-                    w_list.append(w0 if offset == 0 else
-                                  _weights(f, lower, upper, offset / (2 * np.pi)))
-                if coherent and len(pair) == 2:
-                    q_list = [(q_list[0] + q_list[1]) / np.sqrt(2)]
-                    h_list = [(h_list[0] + h_list[1]) / np.sqrt(2)] if keep_modal else []
-                    w_list = [w_list[0]]
-                for k, (q, w) in enumerate(zip(q_list, w_list, strict=True)):
-                    power = np.abs(q) ** 2
-                    cum = np.concatenate([[0], split[na], [q.shape[1]]])
-                    for u, pw in enumerate((power * g[:, None], power)):
-                        per_col = w @ pw                                       # (band, cols)
-                        ms[u, i, j, :, 0] += per_col[:, cum[0]:cum[1]].sum(1)
-                        ms[u, i, j, :, 1] += per_col[:, cum[1]:cum[2]].sum(1)
-                        point[u, i, j] += per_col[:, cum[2]:]
-                    if keep_modal:
-                        _accumulate_cross(modal[i, j], h_list[k], g, w)
+                        h_list.append(c @ right)                                # (F, mode)
+                for m in group:
+                    i = index[m]
+                    if m in COHERENT_MODELS and len(pair) == 2:
+                        qs = [(q_list[0] + q_list[1]) / np.sqrt(2)]
+                        hs = [(h_list[0] + h_list[1]) / np.sqrt(2)] if keep_modal else []
+                        ns = [pair[0]]
+                    else:
+                        qs, hs, ns = q_list, h_list, pair
+                    for k, (q, n) in enumerate(zip(qs, ns, strict=True)):
+                        offset = offsets[m][n]
+                        power = np.square(q.view(np.float64)) @ selectors[na]       # (F, 4)
+                        scale = None
+                        if offset != 0.0:              # velocity i(ω + offset) q, at ω + offset
+                            scale = ((2 * np.pi * f + offset) / (2 * np.pi * f)) ** 2
+                            power *= scale[:, None]
+                            w = _weights(f, lower, upper, offset / (2 * np.pi))
+                        else:
+                            w = w0
+                        for u, pw in enumerate((power * g[:, None], power)):
+                            per = w @ pw                                       # (band, 4)
+                            ms[u, i, j] += per[:, :2]
+                            point[u, i, j] += per[:, 2:]
+                        if keep_modal:
+                            h = hs[k] if scale is None else hs[k] * np.sqrt(scale)[:, None]
+                            _accumulate_cross(modal[i, j], h, g, w)
     return _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
                              out, mob)
 

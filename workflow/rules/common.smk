@@ -41,6 +41,7 @@ def all_outputs():
         ]
     out += campbell_outputs()  # workflow/rules/campbell.smk
     out += mobility_outputs()  # workflow/rules/mobility.smk
+    out += response_outputs()  # workflow/rules/response.smk
     out += [
         f"{RESULTS}/track.nc",
         f"{RESULTS}/contact_filter.nc",

@@ -1,0 +1,156 @@
+# Response and sound-power stages (paper eqs. 30-36, Figs 6-12): contact forces and wheel
+# mean-square velocities per (wheel, speed); SWL per wheel and for the study; tables, figures
+# and the results report. Library: rollnoise.interaction, rollnoise.soundpower, plots_swl.
+
+
+def speeds_present(wanted):
+    """The speeds of ``wanted`` that the study computes (figures skip the others)."""
+    have = [float(v) for v in config["study"]["speeds_kmh"]]
+    return [v for v in map(float, wanted) if v in have]
+
+
+def figure_wheel():
+    return "straight_web" if "straight_web" in WHEELS else WHEELS[0]
+
+
+def radiation_input(wildcards):
+    """radiation.nc of the wheel (BEM), or the user's efficiency table (config radiation.table)."""
+    table = config["radiation"].get("table")
+    return table if table else f"{RESULTS}/{wildcards.wheel}/radiation.nc"
+
+
+def response_files(wheel):
+    return [f"{RESULTS}/{wheel}/response/{speed_label(v)}.nc" for v in config["study"]["speeds_kmh"]]
+
+
+rule response:
+    input:
+        mobility=f"{RESULTS}/{{wheel}}/mobility/{{speed}}.nc",
+        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        track=f"{RESULTS}/track.nc",
+        contact_filter=f"{RESULTS}/contact_filter.nc",
+        roughness=f"{RESULTS}/roughness.nc",
+        code=code("interaction", "mobility", "bands", "roughness", "contact", "track"),
+    output:
+        f"{RESULTS}/{{wheel}}/response/{{speed}}.nc",
+    wildcard_constraints:
+        speed=r"[0-9]+(\.[0-9]+)?",
+    params:
+        config_slice={"frequency": config["frequency"],
+                      "radiation": {"model": config["radiation"].get("model", "efficiency")}},
+    cache: True
+    log:
+        "logs/response/{wheel}_{speed}.log",
+    script:
+        "../scripts/response.py"
+
+
+rule swl:
+    input:
+        responses=lambda w: response_files(w.wheel),
+        radiation=radiation_input,
+        code=code("soundpower", "bands", "radiation"),
+    output:
+        f"{RESULTS}/{{wheel}}/swl.nc",
+    wildcard_constraints:
+        wheel="[A-Za-z0-9_-]+",
+    params:
+        config_slice={"radiation": config["radiation"], "frequency": config["frequency"],
+                      "study": {"speeds_kmh": config["study"]["speeds_kmh"]}},
+    log:
+        "logs/swl/{wheel}.log",
+    script:
+        "../scripts/swl.py"
+
+
+rule swl_study:
+    input:
+        swl=expand(f"{RESULTS}/{{wheel}}/swl.nc", wheel=WHEELS),
+        code=code("soundpower"),
+    output:
+        swl=f"{RESULTS}/swl.nc",
+        overall=f"{RESULTS}/tables/overall_swl.csv",
+        differences=f"{RESULTS}/tables/swl_differences.csv",
+    params:
+        wheels=WHEELS,
+    log:
+        "logs/swl/study.log",
+    script:
+        "../scripts/swl_study.py"
+
+
+SWL_FIGURES = ["fig06_swl_spectra", "fig07_swl_difference_bands",
+               "fig08_overall_difference_vs_speed", "fig09_wheel_vs_wheelset",
+               "fig10_wheel_vs_wheelset_overall", "fig12_frames_overall",
+               "swl_per_harmonic_350"]
+
+
+rule figure_swl:
+    input:
+        swl=f"{RESULTS}/swl.nc",
+        code=code("plots_swl", "soundpower"),
+    output:
+        report(f"{RESULTS}/figures/{{figure}}.png", category="Sound power",
+               caption="../report/sound_power.rst"),
+    wildcard_constraints:
+        figure="|".join(SWL_FIGURES),
+    log:
+        "logs/figures/{figure}.log",
+    script:
+        "../scripts/figure_swl.py"
+
+
+rule figure_frames_velocity:
+    input:
+        responses=lambda w: [f"{RESULTS}/{figure_wheel()}/response/{speed_label(v)}.nc"
+                             for v in (speeds_present([80, 350]) or
+                                       config["study"]["speeds_kmh"][-1:])],
+        code=code("plots_swl", "soundpower"),
+    output:
+        report(f"{RESULTS}/figures/fig11_frames_velocity.png", category="Sound power",
+               caption="../report/sound_power.rst"),
+    log:
+        "logs/figures/fig11_frames_velocity.log",
+    script:
+        "../scripts/figure_swl.py"
+
+
+rule figure_contact_forces:
+    input:
+        responses=lambda w: [f"{RESULTS}/{figure_wheel()}/response/{speed_label(v)}.nc"
+                             for v in (speeds_present([350]) or
+                                       config["study"]["speeds_kmh"][-1:])],
+        code=code("plots_swl", "soundpower"),
+    output:
+        report(f"{RESULTS}/figures/contact_forces_350.png", category="Sound power",
+               caption="../report/sound_power.rst"),
+    log:
+        "logs/figures/contact_forces_350.log",
+    script:
+        "../scripts/figure_swl.py"
+
+
+rule results_report:
+    input:
+        swl=f"{RESULTS}/swl.nc",
+        code=code("soundpower", "results_report"),
+    output:
+        f"{RESULTS}/results.md",
+    params:
+        config_file=CONFIG_SOURCE,
+    log:
+        "logs/results_report.log",
+    script:
+        "../scripts/results_report.py"
+
+
+def response_outputs():
+    """Final outputs of the response and sound-power stages for all_outputs()."""
+    out = [f for wheel in WHEELS for f in response_files(wheel)]
+    out += [f"{RESULTS}/{wheel}/swl.nc" for wheel in WHEELS]
+    out += [f"{RESULTS}/swl.nc", f"{RESULTS}/tables/overall_swl.csv",
+            f"{RESULTS}/tables/swl_differences.csv", f"{RESULTS}/results.md",
+            f"{RESULTS}/figures/fig11_frames_velocity.png",
+            f"{RESULTS}/figures/contact_forces_350.png"]
+    out += [f"{RESULTS}/figures/{name}.png" for name in SWL_FIGURES]
+    return out

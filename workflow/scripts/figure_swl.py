@@ -1,0 +1,27 @@
+"""Rules figure_swl, figure_frames_velocity, figure_contact_forces (rollnoise.plots_swl)."""
+from pathlib import Path
+
+from rollnoise import datasets, plots_swl
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+name = Path(sm.output[0]).stem
+if sm.rule == "figure_swl":
+    study = datasets.read(sm.input.swl)
+    fig = {
+        "fig06_swl_spectra": plots_swl.plot_swl_spectra,
+        "fig07_swl_difference_bands": plots_swl.plot_swl_difference_bands,
+        "fig08_overall_difference_vs_speed": plots_swl.plot_overall_difference_vs_speed,
+        "fig09_wheel_vs_wheelset": plots_swl.plot_wheel_vs_wheelset,
+        "fig10_wheel_vs_wheelset_overall": plots_swl.plot_wheel_vs_wheelset_overall,
+        "fig12_frames_overall": plots_swl.plot_frames_overall,
+        "swl_per_harmonic_350": plots_swl.plot_swl_per_harmonic,
+    }[name](study)
+else:
+    responses = {float(r.attrs["speed_kmh"]): r for r in map(datasets.read, sm.input.responses)}
+    if sm.rule == "figure_frames_velocity":
+        fig = plots_swl.plot_frames_velocity(responses)
+    else:
+        fig = plots_swl.plot_contact_forces(next(iter(responses.values())))
+fig.savefig(sm.output[0], dpi=150)
+with open(sm.log[0], "w") as log:
+    log.write(f"wrote {sm.output[0]}\n")
