@@ -19,8 +19,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 
-from rollnoise import (bands, config, contact, datasets, interaction, mobility,  # noqa: E402
-                       roughness, track)
+from rollnoise import bands, config, contact, datasets, interaction, mobility, roughness, track  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
