@@ -40,9 +40,9 @@ def main():
                                           rough["mean_square"].values)
     y_r = track.rail_mobility_matrix(trk)
     y_c = contact.contact_mobility_from_dataset(trk, speed)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     ds = interaction.response_bands(mob, modes, grid, y_r, y_c, density)
-    elapsed = time.perf_counter() - start
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     assert all(np.all(np.isfinite(ds[v].values)) for v in ds.data_vars)
 
@@ -73,7 +73,8 @@ def main():
     print(f"modes: {modes_path} ({nmode} modes per n, {nn} signed harmonics, {npole} poles)")
     print(f"speed {speed:g} km/h, {nm} models ({groups} distinct pole-residue sets), "
           f"{grid.size} frequencies, chunk {chunk}")
-    print(f"response_bands: {elapsed:.2f} s on one core, peak RSS {peak_mb:.0f} MB")
+    print(f"response_bands: {elapsed:.2f} s wall, {cpu:.2f} s CPU on one core, peak RSS "
+          f"{peak_mb:.0f} MB (load average {os.getloadavg()[0]:.1f})")
     print(f"dense kernel products: {flops / 1e9:.1f} GFlop -> {flops / elapsed / 1e9:.2f} "
           f"GFlop/s achieved over the whole job")
     print(f"numpy matmul of the same shapes alone: {t_a + t_s:.2f} s "

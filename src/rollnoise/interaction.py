@@ -276,20 +276,26 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
         sel[np.arange(2 * owner.size), np.repeat(owner, 2)] = 1.0
         selectors[n] = sel
     index = {m: i for i, m in enumerate(models)}
-    pole_slice = {n: slice(k * npole, (k + 1) * npole) for k, n in enumerate(signed)}
     for group in _model_groups(mob, models):
         lead = group[0]
         sel_m = mob.sel(model=lead)
-        flat_poles = sel_m["poles"].values.reshape(-1)                      # (n·pole,)
-        flat_contact = sel_m["contact_residue"].values.reshape(-1, 4)       # (n·pole, 4)
+        # distinct poles only (±n of the non-rotating wheel share theirs): P = 1/(iω − λ_u)
+        flat_poles, pole_index = np.unique(sel_m["poles"].values.reshape(-1),
+                                           return_inverse=True)
+        flat_contact = np.zeros((flat_poles.size, 4), complex)
+        np.add.at(flat_contact, pole_index, sel_m["contact_residue"].values.reshape(-1, 4))
+        pole_index = pole_index.reshape(len(signed), npole)
         inv_mass = mob["rigid_body_inverse_mass"].values.reshape(4)
-        terms = {}
-        for n in signed:
+        terms, same_as = {}, {}
+        for k, n in enumerate(signed):
             poles, right, left, _ = _harmonic_terms(mob, lead, n)
             proj = projections[abs(n)]
             if n < 0:                                  # point shapes of −n: conjugate
                 proj = np.concatenate([proj[:, :-2], np.conj(proj[:, -2:])], axis=1)
-            terms[n] = (right @ proj, left, right)
+            terms[n] = (right @ proj, left, right, pole_index[k])
+            if n < 0 and -n in terms and all(np.array_equal(a, b) for a, b in
+                                             zip(terms[n], terms[-n], strict=True)):
+                same_as[n] = -n                        # identical kernel: reuse q of +n
         offsets = {m: {n: float(mob["velocity_frequency_offset"].sel(model=m, n=n))
                        for n in signed} for m in group}
         for start in range(0, nf, chunk):
@@ -309,9 +315,13 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                 pair = [s * na for s in ((1, -1) if na else (1,)) if s * na in terms]
                 q_list, h_list = [], []
                 for n in pair:
-                    proj_res, left, right = terms[n]
+                    if n in same_as:
+                        q_list.append(q_list[0])
+                        h_list += h_list[:1]
+                        continue
+                    proj_res, left, right, cols = terms[n]
                     # modal force l_k·(−f_c) (sign irrelevant), velocity factor iω (inertial)
-                    c = kernel[:, pole_slice[n]] * ((fc * iw[:, None]) @ left.T)
+                    c = kernel[:, cols] * ((fc * iw[:, None]) @ left.T)
                     q_list.append(c @ proj_res)                                 # (F, cols)
                     if keep_modal:
                         h_list.append(c @ right)                                # (F, mode)
