@@ -350,8 +350,13 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                         if keep_modal:
                             h = hs[k] if scale is None else hs[k] * np.sqrt(scale)[:, None]
                             _accumulate_cross(modal[i, j], h, g, w)
-    return _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
-                             out, mob)
+    ds = _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
+                           out, mob)
+    ds["band_in_grid"] = ("band", ((lower >= frequency[0] - 0.5 * (frequency[1] - frequency[0]))
+                                   & (upper <= frequency[-1] + 0.5 * (frequency[1] - frequency[0]))
+                                   ).astype(np.int8),
+                          {"units": "1", "long_name": "band wholly inside the frequency grid"})
+    return ds
 
 
 def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w: sp.csr_matrix):

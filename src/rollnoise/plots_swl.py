@@ -188,7 +188,8 @@ def plot_frames_velocity(responses: Mapping[float, xr.Dataset],
                              sharey=True, squeeze=False)
     for ax, v, letter in zip(axes[0], speeds, "abcdef", strict=False):
         resp = responses[v]
-        keep = resp["band_upper"].values <= resp["band_upper"].values[-1]
+        keep = (resp["band_in_grid"].values > 0 if "band_in_grid" in resp
+                else np.ones(resp.sizes["band"], bool))
         bands_nominal = resp["band"].values[keep]
         for model, style, frame in ((inertial, "-", "inertial"), (rotating, "--", "rotating")):
             if model not in resp["model"].values:
