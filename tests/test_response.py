@@ -221,3 +221,31 @@ def test_a_weighted_overall_of_a_flat_spectrum():
                   1.3, 1.2, 1.0, 0.5, -0.1, -1.1])           # IEC 61672-1 table, 10 Hz..8 kHz
     expected = 10 * np.log10(1e-6 * np.sum(10 ** (a / 10)) / 1e-12)
     assert abs(float(sw.a_weighted_overall(power, b["centre"], include)) - expected) < 0.02
+
+
+def test_figures_and_report_of_a_tiny_study(ring, tmp_path):
+    """Every figure function and the report run on a small study (missing speeds/wheels are
+    skipped with a note, not an error)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from rollnoise import plots_swl, results_report
+
+    density = np.full(FREQ.size, 1e-12)
+    resp = {v: _responses(ring, v, density, FREQ) for v in (80.0, 350.0)}
+    rad = _radiation(N_MAX, resp[80.0]["band_centre"].values)
+    ds = sw.swl_dataset(list(resp.values()), rad, {"model": "efficiency"}, FREQ_PARAMS)
+    study = sw.study_dataset({"straight_web": ds})
+    figures = [plots_swl.plot_swl_spectra(study), plots_swl.plot_swl_difference_bands(study),
+               plots_swl.plot_overall_difference_vs_speed(study),
+               plots_swl.plot_wheel_vs_wheelset(study),
+               plots_swl.plot_wheel_vs_wheelset_overall(study),
+               plots_swl.plot_frames_velocity(resp), plots_swl.plot_frames_overall(study),
+               plots_swl.plot_contact_forces(resp[350.0]),
+               plots_swl.plot_swl_per_harmonic(study)]
+    for k, fig in enumerate(figures):
+        fig.savefig(tmp_path / f"{k}.png", dpi=40)
+        assert (tmp_path / f"{k}.png").stat().st_size > 1000
+    text = results_report.results_markdown(study, "tiny")
+    assert "Overall LWA differences to Eulerian" in text and "| straight_web | non-rotating |" in text
+    assert "Not computed" in text                      # no wheelset in this study

@@ -27,6 +27,11 @@ def _note(ax, text):
             color="0.4")
 
 
+def _legend(ax, **kw):
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, **kw)
+
+
 def _band_axis(ax, ds):
     nominal = ds["band"].values
     ax.set_xscale("log")
@@ -70,7 +75,7 @@ def plot_swl_spectra(study: xr.Dataset, wheel: str = "straight_web",
         _note(ax, "none of the speeds in this study")
     _band_axis(ax, ds)
     ax.set_ylabel("SWL (dB re 1e-12 W)")
-    ax.legend(fontsize=7, ncol=2)
+    _legend(ax, ncol=2)
     ax.set_title(f"Wheel sound power ({wheel})")
     fig.tight_layout()
     return fig
@@ -96,7 +101,7 @@ def plot_swl_difference_bands(study: xr.Dataset, wheel: str = "straight_web",
         ax.set_title(f"({letter}) {MODEL_LABELS.get(model, model)} − Eulerian ({wheel})",
                      fontsize=9)
         _band_axis(ax, ds)
-        ax.legend(fontsize=7)
+        _legend(ax)
     fig.tight_layout()
     return fig
 
@@ -122,7 +127,7 @@ def plot_overall_difference_vs_speed(study: xr.Dataset,
         for k, model in enumerate(m for m in models if m in ds["model"].values):
             ax.plot(ds["speed_kmh"], ds["lwa_difference"].sel(model=model),
                     SPEED_STYLES[k % 4], marker=".", label=MODEL_LABELS.get(model, model))
-        ax.legend(fontsize=7)
+        _legend(ax)
     axes[0, 0].set_ylabel("ΔLWA to Eulerian (dB)")
     fig.tight_layout()
     return fig
@@ -145,7 +150,7 @@ def plot_wheel_vs_wheelset(study: xr.Dataset, wheel: str = "straight_web",
                         ("-", "--")[j], color=f"C{k}", label=f"{v:g} km/h, {w}")
     _band_axis(ax, ds)
     ax.set_ylabel("SWL (dB re 1e-12 W)")
-    ax.legend(fontsize=7, ncol=2)
+    _legend(ax, ncol=2)
     ax.set_title(f"Wheel only vs full wheelset ({MODEL_LABELS.get(model, model)})")
     fig.tight_layout()
     return fig
@@ -200,7 +205,7 @@ def plot_frames_velocity(responses: Mapping[float, xr.Dataset],
                         color=colour, label=f"{comp}, {frame} frame")
         ax.set_title(f"({letter}) {v:g} km/h", fontsize=9)
         _band_axis(ax, resp)
-        ax.legend(fontsize=7)
+        _legend(ax)
     if not speeds:
         _note(axes[0, 0], "no response datasets")
     axes[0, 0].set_ylabel("velocity level (dB re 1e-9 m/s)")
@@ -218,7 +223,7 @@ def plot_frames_overall(study: xr.Dataset, inertial: str = "moving_load",
             d = study["lwa"].sel(model=rotating, wheel=w) - study["lwa"].sel(model=inertial,
                                                                              wheel=w)
             ax.plot(study["speed_kmh"], d, "o-", ms=3, label=str(w))
-        ax.legend(fontsize=7)
+        _legend(ax)
     else:
         _note(ax, f"needs {inertial} and {rotating}")
     ax.axhline(0, color="k", lw=0.5)
@@ -242,7 +247,7 @@ def plot_contact_forces(resp: xr.Dataset) -> plt.Figure:
         ax.set_title(f"{direction} contact force, {resp.attrs.get('speed_kmh', '?'):g} km/h",
                      fontsize=9)
         _band_axis(ax, resp)
-        ax.legend(fontsize=7)
+        _legend(ax)
     axes[0].set_ylabel("force level (dB re 1 N)")
     fig.tight_layout()
     return fig
@@ -274,6 +279,6 @@ def plot_swl_per_harmonic(study: xr.Dataset, speed_kmh: float = 350.0,
     bx.set_xlabel("nodal diameters |n|")
     bx.set_ylabel("LWA per n (dB(A))")
     bx.grid(True, alpha=0.3)
-    bx.legend(fontsize=7)
+    _legend(bx)
     fig.tight_layout()
     return fig
