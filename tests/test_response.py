@@ -247,5 +247,6 @@ def test_figures_and_report_of_a_tiny_study(ring, tmp_path):
         fig.savefig(tmp_path / f"{k}.png", dpi=40)
         assert (tmp_path / f"{k}.png").stat().st_size > 1000
     text = results_report.results_markdown(study, "tiny")
-    assert "Overall LWA differences to Eulerian" in text and "| straight_web | non-rotating |" in text
+    assert "Overall LWA differences to Eulerian" in text
+    assert "| straight_web | non-rotating |" in text
     assert "Not computed" in text                      # no wheelset in this study
