@@ -104,3 +104,5 @@ radiation:
   air_density: 1.2
   sound_speed: 343.0
   elements_per_wavelength: 6
+  efficiencies_from:            # eq. (36) efficiencies of another wheel (paper 5.2: the wheel's
+    wheelset: straight_web      # efficiencies are used for the full wheelset); {} = own BEM

@@ -62,7 +62,7 @@ def results_markdown(study: xr.Dataset, config_source: str = "config/config.yaml
         f"`{config_source}` (git {study.attrs.get('git_commit', 'unknown')[:12]}, created "
         f"{study.attrs.get('created', '?')}; {len(inputs)} per-wheel inputs). "
         f"Wheels: {', '.join(wheels)}; models: {', '.join(models)}; "
-        f"{len(speeds)} speeds {min(speeds):g}–{max(speeds):g} km/h.",
+        f"{len(speeds)} speeds ({', '.join(f'{v:g}' for v in speeds)} km/h).",
         "",
         f"Overall levels: {study.attrs.get('overall', 'A-weighted energetic band sum')} (the "
         "10 Hz … 8 kHz one-third-octave bands, as the paper). Radiation: "

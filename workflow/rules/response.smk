@@ -16,7 +16,10 @@ def figure_wheel():
 def radiation_input(wildcards):
     """radiation.nc of the wheel (BEM), or the user's efficiency table (config radiation.table)."""
     table = config["radiation"].get("table")
-    return table if table else f"{RESULTS}/{wildcards.wheel}/radiation.nc"
+    source = config["radiation"].get("efficiencies_from", {}).get(wildcards.wheel, wildcards.wheel)
+    if config["radiation"].get("model", "efficiency") == "modal":
+        source = wildcards.wheel                      # modal R_n belongs to the wheel's own modes
+    return table if table else f"{RESULTS}/{source}/radiation.nc"
 
 
 def response_files(wheel):

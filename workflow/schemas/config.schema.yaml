@@ -181,3 +181,4 @@ properties:
       air_density: {$ref: "#/$defs/positive", default: 1.2, description: "rho0 (kg/m^3)"}
       sound_speed: {$ref: "#/$defs/positive", default: 343.0, description: "c0 (m/s)"}
       elements_per_wavelength: {type: number, minimum: 2, default: 6, description: "BEM boundary elements per acoustic wavelength at each frequency (mesh edges are the coarsest)"}
+      efficiencies_from: {type: object, additionalProperties: {type: string}, default: {}, description: "wheel -> wheel whose radiation.nc (sigma_r,n, sigma_z,n) eq. (36) uses for it; the paper uses the single wheel's efficiencies for the full wheelset (section 5.2)"}
