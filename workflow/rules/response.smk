@@ -136,7 +136,7 @@ rule figure_contact_forces:
 rule results_report:
     input:
         swl=f"{RESULTS}/swl.nc",
-        code=code("soundpower", "results_report"),
+        code=code("soundpower", "results_report", "plots_swl"),
     output:
         f"{RESULTS}/results.md",
     params:
