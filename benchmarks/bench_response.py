@@ -53,7 +53,7 @@ def main():
     out = interaction.wheel_outputs(modes)
     cols = int(np.mean([out.factors["radial"][n].shape[1] + out.factors["axial"][n].shape[1]
                         for n in out.n])) + 2
-    chunk = int(min(10000, 2_500_000 // (nn * npole)))
+    chunk = int(max(256, min(10000, 500_000 // (nn * npole))))
     rng = np.random.default_rng(0)
     a = rng.standard_normal((chunk, npole)) + 1j * rng.standard_normal((chunk, npole))
     b = rng.standard_normal((npole, cols)) + 1j * rng.standard_normal((npole, cols))

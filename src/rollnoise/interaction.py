@@ -221,7 +221,7 @@ def _model_groups(mob: xr.Dataset, models: Sequence[str]) -> list[list[str]]:
 def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contact,
                    density=None, models: Sequence[str] | None = None, chunk: int = 10000,
                    keep_modal: bool = False, band_set: Mapping | None = None,
-                   rail_cross_sign: float = 1.0, max_elements: int = 2_500_000) -> xr.Dataset:
+                   rail_cross_sign: float = 1.0, max_elements: int = 500_000) -> xr.Dataset:
     """Band-integrated contact forces and wheel mean-square velocities of every model.
 
     ``frequency``: the uniform analysis grid (Hz); ``y_rail``, ``y_contact``: (freq, 2, 2) on
@@ -262,7 +262,7 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     force_transfer = np.zeros((nm, nb, 2))
     modal = np.zeros((nm, nn, nb, nmode, nmode), complex) if keep_modal else None
     npole = mob.sizes["pole"]
-    chunk = int(max(64, min(chunk, max_elements // (len(signed) * npole))))
+    chunk = int(max(256, min(chunk, max_elements // (len(signed) * npole))))
 
     # per |n|: projection onto [L_radial, L_axial, point shapes]; a selector summing |.|² of the
     # real-viewed columns into (radial, axial, contact, web_centre)
