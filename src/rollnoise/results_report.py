@@ -28,6 +28,8 @@ PAPER_BANDS = {"nonrotating": "up to 6 dB", "moving_load": "< 1 dB, 2 dB at 2 kH
                "eulerian_stress_stiffening": "—", "moving_load_rotating_frame": "up to 8 dB "
                "(velocities, Fig 11)"}
 BAND_RANGE_HZ = (100.0, 8000.0)
+#: band differences are reported where the Eulerian band level is within this of its maximum
+RELEVANT_DB = 20.0
 
 
 def _fmt(x, digits=2):
@@ -112,14 +114,17 @@ def _band_differences(study, wheels, models):
             if m == "eulerian":
                 continue
             d = study["swl_band_difference"].sel(wheel=w, model=m).isel(band=sel)
-            vals = np.abs(d.values)
+            ref = study["swl_band"].sel(wheel=w, model="eulerian").isel(band=sel)
+            relevant = ref >= ref.max("band") - RELEVANT_DB
+            vals = np.abs(d.where(relevant).values)
             if not np.isfinite(vals).any():
                 continue
             i, b = np.unravel_index(np.nanargmax(vals), vals.shape)
             rows.append([w, MODEL_LABELS.get(m, m), _fmt(float(d.values[i, b]), 1),
                          f"{band[sel][b]:g} Hz", f"{float(d['speed_kmh'][i]):g} km/h",
                          PAPER_BANDS.get(m, "—")])
-    return [f"## Largest band differences to Eulerian ({lo:g} Hz – {hi:g} Hz bands)", "",
+    return [f"## Largest band differences to Eulerian ({lo:g} Hz – {hi:g} Hz bands whose "
+            f"Eulerian level is within {RELEVANT_DB:g} dB of the spectrum's maximum)", "",
             _table(["wheel", "model", "ΔSWL (dB)", "band", "speed", "paper"], rows), ""]
 
 
