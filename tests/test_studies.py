@@ -85,6 +85,10 @@ def test_studies_recompute_only_what_variants_change(tiny_study):
     for rule in ("study_profile", "study_mesh", "study_matrices", "study_modes"):
         assert [(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule[rule]] == \
             [("web_thickness", "thin")], rule
+    if "study_response" in by_rule:   # the SWL stage: responses only where a variant changes
+        assert {(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule["study_response"]} \
+            == {("pad_stiffness", "soft"), ("pad_stiffness", "stiff"), ("web_thickness", "thin")}
+        assert {j.wildcards["variant"] for j in by_rule.get("study_mobility", [])} <= {"thin"}
     snakemake(repo, "-c2", "studies", "--configfile", TINY)
     for name in ("pad_stiffness", "web_thickness"):
         table = (repo / f"results/studies/{name}/comparison.csv").read_text().splitlines()

@@ -6,6 +6,7 @@
 import glob
 import os
 
+from snakemake.logging import logger
 from snakemake.utils import Paramspace
 
 from rollnoise import studies as rollnoise_studies
@@ -52,15 +53,31 @@ STUDY_STAGES = {
     "track": (["track", "contact", "material", "frequency", "study.speeds_kmh"], []),
     "mobility": (["study.models", "damping", "wheelset_rigid_body"], ["modes"]),
     "radiation": (["radiation", "harmonics"], ["mesh", "modes"]),
+    "roughness": (["roughness"], []),
+    "contact_filter": (["contact", "material", "roughness.wavelength_min_m",
+                        "roughness.wavelength_max_m"], []),
+    "response": (["frequency", "radiation.model"],
+                 ["mobility", "modes", "track", "contact_filter", "roughness"]),
+    "swl": (["radiation", "frequency", "study.speeds_kmh"], ["response", "radiation"]),
 }
 STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
                "matrices": "{wheel}/matrices.nc", "modes": "{wheel}/modes.nc",
                "track": "track.nc", "mobility": "{wheel}/mobility/{speed}.nc",
-               "radiation": "{wheel}/radiation.nc"}
+               "radiation": "{wheel}/radiation.nc", "roughness": "roughness.nc",
+               "contact_filter": "contact_filter.nc", "response": "{wheel}/response/{speed}.nc",
+               "swl": "{wheel}/swl.nc"}
 
 
 def _has_rule(name):
     return name in {r.name for r in workflow.rules}
+
+
+def radiation_wheel(wheel):
+    """The wheel whose radiation.nc the SWL of ``wheel`` uses (config radiation)."""
+    rad = config["radiation"]
+    if rad.get("model", "efficiency") == "modal":
+        return wheel
+    return rad.get("efficiencies_from", {}).get(wheel, wheel)
 
 
 def variant_touches(study, variant, stage, wheel=None):
@@ -68,7 +85,9 @@ def variant_touches(study, variant, stage, wheel=None):
     keys, upstream = STUDY_STAGES[stage]
     changes = {variant: STUDIES[study].changes(variant)}
     return rollnoise_studies.touches(changes, keys, wheel) or any(
-        variant_touches(study, variant, up, wheel) for up in upstream)
+        variant_touches(study, variant, up,
+                        radiation_wheel(wheel) if (stage, up) == ("swl", "radiation") else wheel)
+        for up in upstream)
 
 
 def stage_path(stage, study, variant, wheel=None, speed=None):
@@ -92,18 +111,26 @@ def variant_cfg(w, *keys):
     return {key: vc[key] for key in keys}
 
 
-def _check_params(rule, expected):
+def _check_params(rule, expected, strict=True):
     """Guard: the stage rule's params are those re-derived below for a variant (else a
-    variant would silently run with the main study's values)."""
+    variant would silently run with the main study's values). ``strict=False`` (stages written
+    against a branch not yet on main): warn and return False instead of stopping."""
     have = {k: v for k, v in getattr(rules, rule).params.items()}
+    problem = None
     if set(have) != set(expected):
-        raise WorkflowError(f"workflow/rules/studies.smk: rule {rule} has params "
-                            f"{sorted(have)}, the study rules re-derive {sorted(expected)}; "
-                            "update STUDY_STAGES and the use-rule block")
+        problem = (f"workflow/rules/studies.smk: rule {rule} has params {sorted(have)}, the "
+                   f"study rules re-derive {sorted(expected)}; update STUDY_STAGES and the "
+                   "use-rule block")
     for name, keys in expected.items():
-        if isinstance(have[name], dict) and keys is not None and set(have[name]) != set(keys):
-            raise WorkflowError(f"workflow/rules/studies.smk: rule {rule} params {name} has "
-                                f"keys {sorted(have[name])}, STUDY_STAGES gives {sorted(keys)}")
+        if problem is None and isinstance(have[name], dict) and keys is not None \
+                and set(have[name]) != set(keys):
+            problem = (f"workflow/rules/studies.smk: rule {rule} params {name} has keys "
+                       f"{sorted(have[name])}, STUDY_STAGES gives {sorted(keys)}")
+    if problem and strict:
+        raise WorkflowError(problem)
+    if problem:
+        logger.warning(f"{problem}; parameter studies will not compare stage {rule}")
+    return problem is None
 
 
 def _study_log(stage):
@@ -237,10 +264,111 @@ if _has_rule("radiation"):
             _study_log("radiation"),
 
 
+_check_params("roughness", {"config_slice": ["roughness"]})
+
+
+def _variant_roughness_files(w):
+    r = rollnoise_studies.variant_config(config, STUDIES[w.study].variants[w.variant])["roughness"]
+    files = [r["file"]] if r["spectrum"] == "file" and r.get("file") else []
+    return files + ([r["wheel_file"]] if r.get("wheel_file") else [])
+
+
+use rule roughness as study_roughness with:
+    input:
+        spectra=_variant_roughness_files,
+        code=rules.roughness.input.code,
+    params:
+        config_slice=lambda w: variant_cfg(w, "roughness"),
+    output:
+        f"{RESULTS}/studies/{{study}}/{{variant}}/roughness.nc",
+    log:
+        "logs/studies/{study}/{variant}/roughness.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/roughness.tsv"
+
+
+_check_params("contact_filter", {"config_slice": ["contact", "material"],
+                                 "wavelength_range": ["wavelength_min_m", "wavelength_max_m"]})
+
+
+use rule contact_filter as study_contact_filter with:
+    input:
+        code=rules.contact_filter.input.code,
+    params:
+        config_slice=lambda w: variant_cfg(w, "contact", "material"),
+        wavelength_range=lambda w: {k: variant_cfg(w, "roughness")["roughness"][k]
+                                    for k in ("wavelength_min_m", "wavelength_max_m")},
+    output:
+        f"{RESULTS}/studies/{{study}}/{{variant}}/contact_filter.nc",
+    log:
+        "logs/studies/{study}/{variant}/contact_filter.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/contact_filter.tsv"
+
+
+# response and swl were written against the response branch before it reached main: if their
+# rules change, studies fall back to the earlier comparisons with a warning (strict=False)
+STUDY_SWL = (_has_rule("response") and _has_rule("swl") and _has_rule("radiation")
+             and _check_params("response", {"config_slice": ["frequency", "radiation"]},
+                               strict=False)
+             and _check_params("swl", {"config_slice": ["radiation", "frequency", "study"]},
+                               strict=False))
+
+
+def _variant_speeds(w):
+    vc = rollnoise_studies.variant_config(config, STUDIES[w.study].variants[w.variant])
+    return vc["study"]["speeds_kmh"]
+
+
+def _variant_swl_radiation(w):
+    table = variant_cfg(w, "radiation")["radiation"].get("table")
+    return table or stage_path("radiation", w.study, w.variant, radiation_wheel(w.wheel))
+
+
+if STUDY_SWL:
+
+    use rule response as study_response with:
+        input:
+            mobility=stage_input("mobility"),
+            modes=stage_input("modes"),
+            track=stage_input("track"),
+            contact_filter=stage_input("contact_filter"),
+            roughness=stage_input("roughness"),
+            code=rules.response.input.code,
+        params:
+            config_slice=lambda w: {"frequency": variant_cfg(w, "frequency")["frequency"],
+                                    "radiation": {"model": variant_cfg(w, "radiation")[
+                                        "radiation"].get("model", "efficiency")}},
+        output:
+            f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/response/{{speed}}.nc",
+        log:
+            "logs/studies/{study}/{variant}/response/{wheel}_{speed}.log",
+
+    use rule swl as study_swl with:
+        input:
+            responses=lambda w: [stage_path("response", w.study, w.variant, w.wheel,
+                                            f"{float(v):g}") for v in _variant_speeds(w)],
+            radiation=_variant_swl_radiation,
+            code=rules.swl.input.code,
+        params:
+            config_slice=lambda w: {**variant_cfg(w, "radiation", "frequency"),
+                                    "study": {"speeds_kmh": _variant_speeds(w)}},
+        output:
+            f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/swl.nc",
+        log:
+            _study_log("swl"),
+        benchmark:
+            f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/swl/{{wheel}}.tsv"
+
+
 def study_comparison(study):
-    """(kind, [(variant, wheel, file)]) compared for ``study``: the last stage present that
-    the study touches (natural frequencies from modes, or the track mobilities)."""
+    """(kind, [(variant, wheel, file)]) compared for ``study``: overall LWA versus speed when
+    the SWL stage is present, else the last stage the study touches (natural frequencies from
+    modes, or the track mobilities)."""
     variants = list(STUDY_SPACES[study]["variant"])
+    if STUDY_SWL:
+        return "swl", [(v, wheel, stage_path("swl", study, v, wheel))
+                       for v in variants for wheel in WHEELS]
     touches_wheel = any(variant_touches(study, v, st, wheel) for v in variants
                         for st in ("profile", "mesh", "matrices", "modes") for wheel in WHEELS)
     if touches_wheel and _has_rule("modes"):

@@ -7,6 +7,8 @@ entries = [tuple(e) for e in sm.params.entries]
 data = [datasets.read(f) for f in sm.input.datasets]
 if sm.params.kind == "track":
     table = studies.compare_track({v: ds for (v, _), ds in zip(entries, data, strict=True)})
+elif sm.params.kind == "swl":
+    table = studies.compare_swl(dict(zip(entries, data, strict=True)))
 elif sm.params.kind == "modes":
     table = studies.compare_modes(dict(zip(entries, data, strict=True)))
 else:
