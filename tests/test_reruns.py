@@ -25,6 +25,8 @@ pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 # stage rules upstream of the track-side of the chain: a roughness or pad change must not
 # schedule any of them
 WHEEL_STAGES = {"mesh", "matrices", "modes", "campbell", "mobility"}
+# sound power per wheel, its aggregation over wheels (study tables) and the results summary
+SWL_AGGREGATES = {"swl", "swl_study", "results_report"}
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +61,7 @@ def test_roughness_change_schedules_no_wheel_stage(repo):
     assert not rules & WHEEL_STAGES, rules
     assert not rules & {"track", "contact_filter", "table_track"}, rules
     # everything scheduled is the roughness itself or downstream of it
-    allowed = {"roughness", "response", "swl"}
+    allowed = {"roughness", "response"} | SWL_AGGREGATES
     assert all(j.rule in allowed or _is_figure(j) or "/tables/" in j.output[0] for j in jobs)
 
 
@@ -71,7 +73,7 @@ def test_pad_stiffness_schedules_track_and_downstream_only(repo):
     assert {"track", "table_track"} <= rules
     assert not rules & WHEEL_STAGES, rules
     assert not rules & {"roughness", "contact_filter"}, rules
-    allowed = {"track", "table_track", "response", "swl"}
+    allowed = {"track", "table_track", "response"} | SWL_AGGREGATES
     assert all(j.rule in allowed or _is_figure(j) or "/tables/" in j.output[0] for j in jobs)
 
 
@@ -87,7 +89,7 @@ def test_added_speed_schedules_only_that_speed(repo):
         assert any(j.rule == "mobility" for j in per_speed)
     # the rest: aggregations over speeds (track's contact mobilities per speed, tables, figures)
     others = [j for j in jobs if "speed" not in j.wildcards]
-    assert all(j.rule in {"track", "swl"} or _is_figure(j) or "/tables/" in j.output[0]
+    assert all(j.rule in {"track"} | SWL_AGGREGATES or _is_figure(j) or "/tables/" in j.output[0]
                or "wheel" in j.wildcards for j in others), others
     assert not any(j.rule in WHEEL_STAGES for j in others)
 
