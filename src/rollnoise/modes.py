@@ -10,7 +10,9 @@ and every modal matrix of −n is the complex conjugate of the stored +n one.
 
 from __future__ import annotations
 
+import multiprocessing
 import warnings
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import scipy.linalg as sla
@@ -24,6 +26,10 @@ LABELS = np.array(fe.COMPONENTS)
 RADIAL_TAGS = ("tread",)
 AXIAL_TAGS = ("web_face", "rim_face")
 SHIFT_HZ = 1.0  # shift-invert at σ = −(2π·1 Hz)²: K − σM is definite even with rigid modes
+
+
+class ModalBasisError(RuntimeError):
+    """The modal basis is incomplete (eigen-solver failure); the message names wheel, n, fix."""
 
 
 def frequencies_hz(eigenvalues: np.ndarray) -> np.ndarray:
@@ -70,9 +76,10 @@ def _eigen(K, M, k: int, wheel: str, n: int):
         vals, vecs = spla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0, OPinv=opinv,
                                 ncv=min(size, max(2 * k + 1, k + 32)), tol=1e-10)
     except spla.ArpackNoConvergence as exc:
-        vals, vecs = exc.eigenvalues, exc.eigenvectors
-        warnings.warn(f"{wheel}, n = {n}: only {vals.size} of {k} modes converged",
-                      stacklevel=3)
+        raise ModalBasisError(
+            f"{wheel}, n = {n}: the eigen-solver (ARPACK shift-invert) did not converge: only "
+            f"{exc.eigenvalues.size} of {k} modes; lower modes.fmax_hz or coarsen the mesh "
+            f"(mesh.max_size), and report the case if it persists") from None
     order = np.argsort(vals)
     return vals[order], vecs[:, order]
 
@@ -88,6 +95,24 @@ def solve_harmonic(mats, n: int, k: int, wheel: str = "?"):
     K, M, T = reduced_system(mats, n)
     vals, vecs = _eigen(K, M, min(k, K.shape[0]), wheel, n)
     return frequencies_hz(vals), T @ vecs
+
+
+def hermitian_projection(A, phi: np.ndarray) -> np.ndarray:
+    """φ_n^H A φ_n (mode, mode2) of the physical shapes φ_n = S φ̃, S = diag(1, i, 1) per node.
+
+    Real arithmetic: with φ̃ = a + t (t the u_θ rows, a the others), S φ̃ = a + i t and, for
+    A = A_re + i A_im, φ^H A φ = (a − i t)ᵀ A (a + i t), built from A a and A t.
+    """
+    theta = np.zeros(phi.shape[0], dtype=bool)
+    theta[1::3] = True
+    a = np.where(theta[:, None], 0.0, phi)
+    t = np.where(theta[:, None], phi, 0.0)
+    parts = [A] if not np.iscomplexobj(A.data) else [A.real, A.imag]
+    out = []
+    for part in parts:
+        Aa, At = part @ a, part @ t
+        out.append((a.T @ Aa + t.T @ At) + 1j * (a.T @ At - t.T @ Aa))
+    return out[0] if len(out) == 1 else out[0] + 1j * out[1]
 
 
 def surface_operator(mesh: xr.Dataset, tags, n_dof: int, order: int = 4):
@@ -152,14 +177,53 @@ def nodal_circles(uz_path: np.ndarray, threshold: float = 0.1) -> np.ndarray:
     return counts
 
 
+#: Matrices dataset seen by the worker processes of :func:`_map_harmonics` (set before fork).
+_WORKER_MATS: xr.Dataset | None = None
+
+
+def _count_task(n: int, fmax: float, mats: xr.Dataset | None = None) -> tuple[int, int]:
+    """(modes below fmax, reduced size) of harmonic n."""
+    K, M, _ = reduced_system(_WORKER_MATS if mats is None else mats, n)
+    return count_below(K, M, fmax), K.shape[0]
+
+
+def _solve_task(n: int, k: int, wheel: str, mats: xr.Dataset | None = None):
+    """solve_harmonic in a worker: (f, shapes, warning messages raised there)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        f, vecs = solve_harmonic(_WORKER_MATS if mats is None else mats, n, k, wheel)
+    return f, vecs, [str(w.message) for w in caught]
+
+
+def _map_harmonics(task, harmonics, mats: xr.Dataset, workers: int, *args) -> dict:
+    """{n: task(n, *args)} over the harmonics, in ``workers`` forked processes if > 1.
+
+    Each harmonic is independent (its own factorisation and eigensolve), so the parallel
+    results are those of the serial loop. Workers inherit ``mats`` by fork (no copy).
+    """
+    serial = workers <= 1 or len(harmonics) <= 1
+    if serial or "fork" not in multiprocessing.get_all_start_methods():
+        return {n: task(n, *args, mats) for n in harmonics}
+    global _WORKER_MATS
+    _WORKER_MATS = mats
+    try:
+        with ProcessPoolExecutor(min(workers, len(harmonics)),
+                                 mp_context=multiprocessing.get_context("fork")) as pool:
+            futures = {n: pool.submit(task, n, *args) for n in harmonics}
+            return {n: future.result() for n, future in futures.items()}
+    finally:
+        _WORKER_MATS = None
+
+
 def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
-                fmax: float = 15000.0) -> xr.Dataset:
+                fmax: float = 15000.0, workers: int = 1) -> xr.Dataset:
     """Non-rotating modes for each n ≥ 0 with their modal projections (modes contract).
 
     Every mode below ``fmax`` (Hz) of every n is found (counted exactly by Sylvester's inertia,
     :func:`count_below`); every n holds the same number of modes (the largest count), the
-    extras above fmax flagged by ``below_fmax``. Warns (naming wheel
-    and n) when fewer modes converge than asked.
+    extras above fmax flagged by ``below_fmax``. Raises :class:`ModalBasisError` (naming wheel
+    and n) when the eigen-solver does not converge or the basis would miss a mode below fmax.
+    ``workers`` > 1 solves the harmonics in that many forked processes (same results).
     """
     harmonics = [int(n) for n in harmonics]
     if not harmonics or min(harmonics) < 0:
@@ -170,26 +234,34 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                          f"got {fmax}")
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
-    counts = {}
-    for n in harmonics:
-        K, M, _ = reduced_system(mats, n)
-        counts[n] = count_below(K, M, fmax)
+    counted = _map_harmonics(_count_task, harmonics, mats, workers, fmax)
+    counts = {n: c for n, (c, _) in counted.items()}
+    sizes = {n: size for n, (_, size) in counted.items()}
     count = max(1, *counts.values())
-    solved = {n: solve_harmonic(mats, n, count, wheel) for n in harmonics}
+    short = {n: size for n, size in sizes.items() if size < count}
+    if short:           # checked before the (expensive) eigen-solutions
+        n, size = next(iter(short.items()))
+        worst = max(counts, key=counts.get)
+        raise ModalBasisError(
+            f"{wheel}, n = {n}: only {size} degrees of freedom, fewer than the {count} modes "
+            f"below fmax = {fmax:g} Hz of n = {worst} that every n must hold; refine the mesh "
+            f"(mesh.max_size) or lower modes.fmax_hz")
+    solved = {}
+    for n, (f, vecs, messages) in _map_harmonics(_solve_task, harmonics, mats, workers,
+                                                 count, wheel).items():
+        for message in messages:
+            warnings.warn(message, stacklevel=2)
+        solved[n] = (f, vecs)
     for n, (f, _) in solved.items():
         if np.count_nonzero(f < fmax) < counts[n]:
-            warnings.warn(f"{wheel}, n = {n}: {np.count_nonzero(f < fmax)} modes below fmax "
-                          f"converged, {counts[n]} expected", stacklevel=2)
-    available = min(f.size for f, _ in solved.values())
-    if available < count:
-        warnings.warn(f"{wheel}: only {available} modes for some n, fewer than the {count} "
-                      f"below fmax; keeping the first {available} for every n", stacklevel=2)
-        count = available
+            raise ModalBasisError(
+                f"{wheel}, n = {n}: the basis does not reach fmax = {fmax:g} Hz: "
+                f"{np.count_nonzero(f < fmax)} modes below it converged, {counts[n]} exist "
+                f"(Sylvester count); lower modes.fmax_hz or change the mesh (mesh.max_size)")
 
     M = fe.matrix(mats, "M")
     G = fe.matrix(mats, "G")
     Bc = fe.matrix(mats, "B")
-    S = fe.tilde_transform(n_dof)
     has_kg = "Kg0" in mats
     Pr, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
     Pa, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
@@ -211,11 +283,10 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
         f, vecs = solved[n]
         phi = _mass_normalise(vecs[:, :count], M)
         out["f0"][i] = f[:count]
-        physical = S @ phi
-        gyro[i] = physical.conj().T @ (G @ physical)
-        cent[i] = physical.conj().T @ (Bc @ physical)
+        gyro[i] = hermitian_projection(G, phi)
+        cent[i] = hermitian_projection(Bc, phi)
         if has_kg:
-            geom[i] = physical.conj().T @ (fe.geometric_stiffness(mats, n=n) @ physical)
+            geom[i] = hermitian_projection(fe.geometric_stiffness(mats, n=n), phi)
         for gram, P, w, area in ((gram_r, Pr, wr, S_radial), (gram_a, Pa, wa, S_axial)):
             un = P @ phi
             gram[i] = (un.T * w) @ un / area if area > 0 else 0.0
