@@ -141,11 +141,17 @@ def test_study_rules_stop_if_a_stage_rule_changes_its_params(tmp_path):
 
     repo = copy_repo(tmp_path)
     smk = repo / "workflow/rules/mesh.smk"
-    text = smk.read_text()
+    text = text_before = smk.read_text()
     assert 'config_slice=cfg("mesh"),' in text
     smk.write_text(text.replace('config_slice=cfg("mesh"),',
-                                'config_slice=cfg("mesh", "material"),'))
+                                'config_slice=cfg("mesh"),\n        extra=1,'))
     proc = snakemake(repo, "-n", "--configfile", TINY, check=False)
     text = proc.stdout + proc.stderr
     assert proc.returncode != 0
-    assert "rule mesh params config_slice has keys ['material', 'mesh']" in text, text[-2000:]
+    assert "rule mesh params are ['config_slice', 'extra']" in text, text[-2000:]
+    # a cfg() with another config key is followed: a variant re-derives the same slice
+    smk.write_text(text_before.replace('config_slice=cfg("mesh"),',
+                                       'config_slice=cfg("mesh", "material"),'))
+    jobs = dry_run(repo, "results/studies/web_thickness/thin/straight_web/mesh.nc",
+                   "--configfile", TINY)
+    assert [j.rule for j in jobs if j.rule == "study_mesh"] == ["study_mesh"]

@@ -44,16 +44,37 @@ STUDIES = _load_studies()
 # variant column, not Paramspace's key~value pattern (dotted keys are no wildcard names).
 STUDY_SPACES = {name: Paramspace(study.table()) for name, study in STUDIES.items()}
 
+def _has_rule(name):
+    return name in {r.name for r in workflow.rules}
+
+
+def _slice_keys(rule, fallback):
+    """Top-level config keys of a stage rule whose only param is ``config_slice=cfg(...)``:
+    a variant re-derives the same slice from its own config, so adding a key to the rule's
+    cfg() needs no change here. Anything else stops the workflow (a variant must never run
+    with the main study's values)."""
+    if not _has_rule(rule):
+        return fallback
+    params = dict(getattr(rules, rule).params.items())
+    slice_ = params.get("config_slice")
+    if set(params) != {"config_slice"} or not isinstance(slice_, dict) or any(
+            k not in config or config[k] != v for k, v in slice_.items()):
+        raise WorkflowError(f"workflow/rules/studies.smk: rule {rule} params are "
+                            f"{sorted(params)}; the study rules expect only config_slice="
+                            "cfg(...); update STUDY_STAGES and its use-rule block")
+    return list(slice_)
+
+
 # stage -> (dotted config keys its params read, upstream stages). "wheel": a profile value.
 STUDY_STAGES = {
     "profile": (["wheel"], []),
-    "mesh": (["mesh"], ["profile"]),
-    "matrices": (["material"], ["mesh"]),
-    "modes": (["harmonics", "modes"], ["mesh", "matrices"]),
+    "mesh": (_slice_keys("mesh", ["mesh"]), ["profile"]),
+    "matrices": (_slice_keys("matrices", ["material"]), ["mesh"]),
+    "modes": (_slice_keys("modes", ["harmonics", "modes"]), ["mesh", "matrices"]),
     "track": (["track", "contact", "material", "frequency", "study.speeds_kmh"], []),
     "mobility": (["study.models", "damping", "wheelset_rigid_body"], ["modes"]),
-    "radiation": (["radiation", "harmonics"], ["mesh", "modes"]),
-    "roughness": (["roughness"], []),
+    "radiation": (_slice_keys("radiation", ["radiation", "harmonics"]), ["mesh", "modes"]),
+    "roughness": (_slice_keys("roughness", ["roughness"]), []),
     "contact_filter": (["contact", "material", "roughness.wavelength_min_m",
                         "roughness.wavelength_max_m"], []),
     "response": (["frequency", "radiation.model"],
@@ -66,10 +87,6 @@ STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
                "radiation": "{wheel}/radiation.nc", "roughness": "roughness.nc",
                "contact_filter": "contact_filter.nc", "response": "{wheel}/response/{speed}.nc",
                "swl": "{wheel}/swl.nc"}
-
-
-def _has_rule(name):
-    return name in {r.name for r in workflow.rules}
 
 
 def radiation_wheel(wheel):
@@ -159,15 +176,12 @@ rule study_profile:
         "../scripts/study_profile.py"
 
 
-_check_params("mesh", {"config_slice": ["mesh"]})
-
-
 use rule mesh as study_mesh with:
     input:
         profile=stage_input("profile"),
         code=rules.mesh.input.code,
     params:
-        config_slice=lambda w: variant_cfg(w, "mesh"),
+        config_slice=lambda w: variant_cfg(w, *STUDY_STAGES["mesh"][0]),
     output:
         f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/mesh.nc",
     log:
@@ -177,14 +191,12 @@ use rule mesh as study_mesh with:
 
 
 if _has_rule("matrices"):
-    _check_params("matrices", {"config_slice": ["material"]})
-
     use rule matrices as study_matrices with:
         input:
             mesh=stage_input("mesh"),
             code=rules.matrices.input.code,
         params:
-            config_slice=lambda w: variant_cfg(w, "material"),
+            config_slice=lambda w: variant_cfg(w, *STUDY_STAGES["matrices"][0]),
         output:
             f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/matrices.nc",
         log:
@@ -192,15 +204,13 @@ if _has_rule("matrices"):
 
 
 if _has_rule("modes"):
-    _check_params("modes", {"config_slice": ["harmonics", "modes"]})
-
     use rule modes as study_modes with:
         input:
             mesh=stage_input("mesh"),
             matrices=stage_input("matrices"),
             code=rules.modes.input.code,
         params:
-            config_slice=lambda w: variant_cfg(w, "harmonics", "modes"),
+            config_slice=lambda w: variant_cfg(w, *STUDY_STAGES["modes"][0]),
         output:
             f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/modes.nc",
         log:
@@ -249,22 +259,17 @@ if _has_rule("mobility"):
 
 
 if _has_rule("radiation"):
-    _check_params("radiation", {"config_slice": ["radiation", "harmonics"]})
-
     use rule radiation as study_radiation with:
         input:
             mesh=stage_input("mesh"),
             modes=stage_input("modes"),
             code=rules.radiation.input.code,
         params:
-            config_slice=lambda w: variant_cfg(w, "radiation", "harmonics"),
+            config_slice=lambda w: variant_cfg(w, *STUDY_STAGES["radiation"][0]),
         output:
             f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/radiation.nc",
         log:
             _study_log("radiation"),
-
-
-_check_params("roughness", {"config_slice": ["roughness"]})
 
 
 def _variant_roughness_files(w):
@@ -278,7 +283,7 @@ use rule roughness as study_roughness with:
         spectra=_variant_roughness_files,
         code=rules.roughness.input.code,
     params:
-        config_slice=lambda w: variant_cfg(w, "roughness"),
+        config_slice=lambda w: variant_cfg(w, *STUDY_STAGES["roughness"][0]),
     output:
         f"{RESULTS}/studies/{{study}}/{{variant}}/roughness.nc",
     log:
