@@ -242,3 +242,22 @@ def test_defective_poles_are_an_error_not_garbage(monkeypatch):
                        match=r"free_ring, model nonrotating, n = -1, 0 km/h: the pole-residue "
                              r"form misses the direct solve"):
         mb.wheel_mobility(modes, 0.0, damping=DAMPING)
+
+
+def test_residues_do_not_depend_on_eigenvector_phases(ring, monkeypatch):
+    """Random phases of the eigen-solver's eigenvectors leave every stored residue unchanged
+    (largest component of r_k real positive); without the rule modal_residue would change."""
+    ref = mb.wheel_mobility(ring, 300.0, damping=DAMPING)
+    real_eig = np.linalg.eig
+    rng = np.random.default_rng(11)
+
+    def rephased(a):
+        values, vectors = real_eig(a)
+        return values, vectors * np.exp(2j * np.pi * rng.uniform(size=vectors.shape[1]))
+
+    monkeypatch.setattr(mb.np.linalg, "eig", rephased)
+    other = mb.wheel_mobility(ring, 300.0, damping=DAMPING)
+    for name in ("poles", "modal_residue", "force_residue", "contact_residue"):
+        scale = np.abs(ref[name].values).max()
+        np.testing.assert_allclose(other[name].values, ref[name].values, rtol=0,
+                                   atol=1e-10 * scale, err_msg=name)

@@ -83,6 +83,9 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     From the scaled state matrix A (ω x = A x, x = (S q, ω q)) with damping: A = V Ω_k V⁻¹ and
     q(ω) = −S⁻¹ V_q (ω − ω_k)⁻¹ (V⁻¹)_{:,v} F, so with λ_k = iω_k:
     q = Σ_k r_k (l_k·F)/(iω − λ_k), r_k = −i S⁻¹ V[:m, k], l_k = (V⁻¹)[k, m:].
+    Each pair is rescaled (r_k/c_k, c_k l_k, |c_k| = 1) so that the largest-magnitude component
+    of r_k is real and positive: the stored residues do not depend on the eigen-solver's
+    arbitrary eigenvector sign or phase (their products, the contact residues, never do).
     """
     a = rotation.state_matrix(system, omega)[0]
     values, vectors = np.linalg.eig(a)
@@ -91,7 +94,9 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     scale = rotation.state_scale(system.omega0)
     right = (-1j * vectors[:size, :] / scale[:, None]).T
     left = inverse[:, size:]
-    return 1j * values, right, left
+    big = right[np.arange(right.shape[0]), np.argmax(np.abs(right), axis=1)]
+    phase = np.where(big != 0, big / np.where(big != 0, np.abs(big), 1), 1)
+    return 1j * values, right / phase[:, None], left * phase[:, None]
 
 
 #: Rigid-body modes (f0 < 1 Hz, free wheelset) get this natural frequency in the mobility models
