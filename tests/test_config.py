@@ -33,6 +33,8 @@ BAD = [
      "straight_web"),
     ("unknown_model", {"study": {"models": ["eulerian", "lagrangian"]}}, "study.models[1]",
      "moving_load_rotating_frame"),
+    ("basis_below_analysis_range", {"modes": {"fmax_hz": 1500.0}}, "modes.fmax_hz",
+     "modes.fmax_hz >= frequency.max_hz"),
 ]
 
 

@@ -94,8 +94,7 @@ def _tiny_config(repo: Path) -> Path:
          "dimensions": {"arc_segments": 1}}))
     path = repo / "tiny.yaml"
     path.write_text(yaml.safe_dump({"study": {"wheels": ["straight_web"]},
-                                    "wheels_dir": "tiny_wheels", "mesh": {"max_size": 0.05},
-                                    "harmonics": {"max": 2}, "modes": {"fmax_hz": 2000.0}}))
+                                    "wheels_dir": "tiny_wheels", "mesh": {"max_size": 0.05}}))
     return path
 
 

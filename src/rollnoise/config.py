@@ -72,6 +72,12 @@ def check_config(config: Mapping, source="config") -> None:
     if freq and not freq["step_hz"] > 0:
         raise ConfigError(f"{_source(source, ['frequency', 'step_hz'])}: frequency.step_hz = "
                           f"{freq['step_hz']} is not allowed; allowed: numbers > 0 (Hz)")
+    fmax = config.get("modes", {}).get("fmax_hz")
+    if freq and fmax is not None and not fmax >= freq["max_hz"]:
+        raise ConfigError(
+            f"{_source(source, ['modes', 'fmax_hz'])}: modes.fmax_hz = {fmax} is below "
+            f"frequency.max_hz = {freq['max_hz']}: the modal basis would not reach the analysis "
+            f"range; allowed: modes.fmax_hz >= frequency.max_hz (1.5 x recommended)")
     wheels_dir = Path(config.get("wheels_dir", "config/wheels"))
     for i, wheel in enumerate(study["wheels"]):
         if not (wheels_dir / f"{wheel}.yaml").is_file():
