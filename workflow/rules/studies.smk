@@ -51,7 +51,7 @@ STUDY_STAGES = {
     "modes": (["harmonics", "modes"], ["mesh", "matrices"]),
     "track": (["track", "contact", "material", "frequency", "study.speeds_kmh"], []),
     "mobility": (["study.models", "damping", "wheelset_rigid_body"], ["modes"]),
-    "radiation": (["radiation", "harmonics"], ["mesh", "modes"]),
+    "radiation": (["radiation", "harmonics", "frequency"], ["mesh", "modes"]),
 }
 STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
                "matrices": "{wheel}/matrices.nc", "modes": "{wheel}/modes.nc",
@@ -222,7 +222,7 @@ if _has_rule("mobility"):
 
 
 if _has_rule("radiation"):
-    _check_params("radiation", {"config_slice": ["radiation", "harmonics"]})
+    _check_params("radiation", {"config_slice": ["radiation", "harmonics", "frequency"]})
 
     use rule radiation as study_radiation with:
         input:
@@ -230,7 +230,7 @@ if _has_rule("radiation"):
             modes=stage_input("modes"),
             code=rules.radiation.input.code,
         params:
-            config_slice=lambda w: variant_cfg(w, "radiation", "harmonics"),
+            config_slice=lambda w: variant_cfg(w, "radiation", "harmonics", "frequency"),
         output:
             f"{RESULTS}/studies/{{study}}/{{variant}}/{{wheel}}/radiation.nc",
         log:
