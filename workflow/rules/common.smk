@@ -35,6 +35,14 @@ def wheel_file(wildcards):
     return os.path.join(config.get("wheels_dir", "config/wheels"), f"{wildcards.wheel}.yaml")
 
 
+def own_radiation(wheel):
+    """The wheel's own BEM is needed: modal radiation, or no other wheel's efficiencies borrowed
+    (radiation.efficiencies_from; the wheelset's BEM is the most expensive job of the study)."""
+    rad = config.get("radiation", {})
+    borrowed = rad.get("efficiencies_from", {}).get(wheel, wheel) != wheel
+    return rad.get("model", "efficiency") == "modal" or not borrowed
+
+
 def all_outputs():
     out = []
     for wheel in WHEELS:
@@ -43,9 +51,10 @@ def all_outputs():
             f"{RESULTS}/tables/natural_frequencies_{wheel}.csv",
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
-            f"{RESULTS}/{wheel}/radiation.nc",
-            f"{RESULTS}/figures/radiation_efficiency_{wheel}.png",
         ]
+        if own_radiation(wheel):
+            out += [f"{RESULTS}/{wheel}/radiation.nc",
+                    f"{RESULTS}/figures/radiation_efficiency_{wheel}.png"]
     out += campbell_outputs()  # workflow/rules/campbell.smk
     out += mobility_outputs()  # workflow/rules/mobility.smk
     out += response_outputs()  # workflow/rules/response.smk
