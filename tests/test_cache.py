@@ -26,8 +26,9 @@ def test_second_checkout_reuses_cached_results(tmp_path):
     cache.mkdir()
     checked = [("matrices", "results/straight_web/matrices.nc", "straight_web"),
                ("modes", "results/straight_web/modes.nc", "straight_web")]
-    if "mobility" in _cached_rules(first):
-        checked.append(("mobility", "results/straight_web/mobility/100.nc", "straight_web_100"))
+    for rule in ("mobility", "response"):
+        if rule in _cached_rules(first):
+            checked.append((rule, f"results/straight_web/{rule}/100.nc", "straight_web_100"))
     # (--cache takes optional rule names: targets go first)
     args = (*(path for _, path, _ in checked), "-c2", "--cache", "--configfile", TINY)
     snakemake(first, *args, SNAKEMAKE_OUTPUT_CACHE=str(cache))

@@ -62,6 +62,8 @@ rule swl:
                       "study": {"speeds_kmh": config["study"]["speeds_kmh"]}},
     log:
         "logs/swl/{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/swl/{{wheel}}.tsv"
     script:
         "../scripts/swl.py"
 
@@ -78,6 +80,8 @@ rule swl_study:
         wheels=WHEELS,
     log:
         "logs/swl/study.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/swl_study.tsv"
     script:
         "../scripts/swl_study.py"
 
@@ -99,6 +103,8 @@ rule figure_swl:
         figure="|".join(SWL_FIGURES),
     log:
         "logs/figures/{figure}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_swl/{{figure}}.tsv"
     script:
         "../scripts/figure_swl.py"
 
@@ -114,6 +120,8 @@ rule figure_frames_velocity:
                caption="../report/sound_power.rst"),
     log:
         "logs/figures/fig11_frames_velocity.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig11.tsv"
     script:
         "../scripts/figure_swl.py"
 
@@ -129,6 +137,8 @@ rule figure_contact_forces:
                caption="../report/sound_power.rst"),
     log:
         "logs/figures/contact_forces_350.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/contact_forces_350.tsv"
     script:
         "../scripts/figure_swl.py"
 
@@ -143,6 +153,8 @@ rule results_report:
         config_file=CONFIG_SOURCE,
     log:
         "logs/results_report.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/results_report.tsv"
     script:
         "../scripts/results_report.py"
 
