@@ -202,3 +202,62 @@ def test_sample_chunking_and_per_harmonic_sum(ring):
 def test_unknown_model_error(ring):
     with pytest.raises(ValueError, match="unknown"):
         mb.wheel_mobility(ring, 100.0, models=["rotating"])
+
+
+def test_free_ring_rigid_modes_regularised():
+    """A free ring (no foundation) has rigid-body modes (n = 0 rotation, n = 1 translation,
+    f0 = 0, defective double poles); they get f0 = 0.01 Hz in the mobility, so the
+    pole–residue samples match the exact direct solve to ≈ (0.01 Hz / f)² ≤ 1e-6."""
+    modes = ring_modes(ring_parameters(foundation=0.0, coupling=0.0), n_max=3)
+    assert (modes["f0"].values < 1e-3).sum() >= 2
+    for speed in (0.0, 300.0):
+        mob = mb.wheel_mobility(modes, speed, damping=DAMPING)
+        y = mb.sample(mob, FREQ, rigid_body=False)
+        for model in mb.MODELS:
+            ref = _direct(modes, speed, model, FREQ)
+            err = np.abs(y.sel(model=model).values - ref) / np.abs(ref).max()
+            assert err.max() < 1e-5, (model, speed, err.max())
+
+
+def test_decomposition_check_detects_wrong_residues(ring):
+    """The pole–residue check compares with its own direct inverse of eq. (24): exact residues
+    pass at rounding level, residues off by 1e-4 (relative) fail it."""
+    from rollnoise import rotation
+
+    system = rotation.modal_system(ring, 2, "eulerian", rotation.EFFECTS, DAMPING)
+    omega = rotation.angular_speed(300.0, ring.attrs["r0"])
+    poles, right, left = mb.pole_residue(system, omega)
+    assert mb.decomposition_error(system, omega, poles, right, left) < 1e-10
+    wrong = right * (1 + 1e-4 * RNG.standard_normal(right.shape))
+    assert mb.decomposition_error(system, omega, poles, wrong, left) > 1e-6
+
+
+def test_defective_poles_are_an_error_not_garbage(monkeypatch):
+    """Without the rigid-mode regularisation the free ring's f0 = 0 modes give defective double
+    poles (errors of 1e276 in the samples): wheel_mobility must stop naming model, n, speed."""
+    modes = ring_modes(ring_parameters(foundation=0.0, coupling=0.0), n_max=2)
+    modes.attrs["name"] = "free_ring"
+    monkeypatch.setattr(mb, "regularise_rigid_modes", lambda system: system)
+    with pytest.raises(mb.DecompositionError,
+                       match=r"free_ring, model nonrotating, n = -1, 0 km/h: the pole-residue "
+                             r"form misses the direct solve"):
+        mb.wheel_mobility(modes, 0.0, damping=DAMPING)
+
+
+def test_residues_do_not_depend_on_eigenvector_phases(ring, monkeypatch):
+    """Random phases of the eigen-solver's eigenvectors leave every stored residue unchanged
+    (largest component of r_k real positive); without the rule modal_residue would change."""
+    ref = mb.wheel_mobility(ring, 300.0, damping=DAMPING)
+    real_eig = np.linalg.eig
+    rng = np.random.default_rng(11)
+
+    def rephased(a):
+        values, vectors = real_eig(a)
+        return values, vectors * np.exp(2j * np.pi * rng.uniform(size=vectors.shape[1]))
+
+    monkeypatch.setattr(mb.np.linalg, "eig", rephased)
+    other = mb.wheel_mobility(ring, 300.0, damping=DAMPING)
+    for name in ("poles", "modal_residue", "force_residue", "contact_residue"):
+        scale = np.abs(ref[name].values).max()
+        np.testing.assert_allclose(other[name].values, ref[name].values, rtol=0,
+                                   atol=1e-10 * scale, err_msg=name)

@@ -13,6 +13,7 @@ import io
 import os
 import tarfile
 import tempfile
+import zlib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
@@ -76,9 +77,12 @@ def verify_archive(path: str | os.PathLike) -> list[str]:
 
     path = Path(path)
     try:
+        with gzip.open(path, "rb") as stream:  # read to the end: checks gzip CRC and length
+            while stream.read(1 << 20):
+                pass
         with tarfile.open(path, "r:gz") as tar:
             contents = {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
-    except (OSError, tarfile.TarError, EOFError, gzip.BadGzipFile) as exc:
+    except (OSError, tarfile.TarError, EOFError, zlib.error) as exc:
         return [f"{path}: not a readable .tar.gz archive ({exc})"]
     if MANIFEST not in contents:
         return [f"{path}: no {MANIFEST} in the archive"]

@@ -35,11 +35,15 @@ real; hence Y_vl = Y_lv for every model, rotating or not. Rotation breaks recipr
 between a circumferential (tangential) direction and the meridian-plane ones: Y_θr = −Y_rθ ≠ 0.
 Passivity: for the non-rotating and Eulerian models Re Y_dd ≥ 0 per harmonic (the only
 dissipation is ω² q^H C̃ q); for the moving-load models per-harmonic terms may be negative
-below |n|Ω (the drive supplies power), the ±n sum is tested.
+below |n|Ω (the drive supplies power), the ±n sum is tested. Applied to the free ``wheelset``
+the moving-load models also shift its rigid-body double poles to ±|n|Ω (an artefact of
+eq. 29: a free body's translation does not depend on rotation); there Re Y < 0 occurs just
+below |n|Ω/2π (measured −3e-6 against |Y| = 0.08 m/(N s) at 500 km/h, 50.5 Hz).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -79,6 +83,9 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     From the scaled state matrix A (ω x = A x, x = (S q, ω q)) with damping: A = V Ω_k V⁻¹ and
     q(ω) = −S⁻¹ V_q (ω − ω_k)⁻¹ (V⁻¹)_{:,v} F, so with λ_k = iω_k:
     q = Σ_k r_k (l_k·F)/(iω − λ_k), r_k = −i S⁻¹ V[:m, k], l_k = (V⁻¹)[k, m:].
+    Each pair is rescaled (r_k/c_k, c_k l_k, |c_k| = 1) so that the largest-magnitude component
+    of r_k is real and positive: the stored residues do not depend on the eigen-solver's
+    arbitrary eigenvector sign or phase (their products, the contact residues, never do).
     """
     a = rotation.state_matrix(system, omega)[0]
     values, vectors = np.linalg.eig(a)
@@ -87,15 +94,74 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     scale = rotation.state_scale(system.omega0)
     right = (-1j * vectors[:size, :] / scale[:, None]).T
     left = inverse[:, size:]
-    return 1j * values, right, left
+    big = right[np.arange(right.shape[0]), np.argmax(np.abs(right), axis=1)]
+    phase = np.where(big != 0, big / np.where(big != 0, np.abs(big), 1), 1)
+    return 1j * values, right / phase[:, None], left * phase[:, None]
+
+
+#: Rigid-body modes (f0 < 1 Hz, free wheelset) get this natural frequency in the mobility models
+#: so that no pole is defective (a free body's 1/(iω)² is a double pole). Relative error of the
+#: response ≈ (f_reg/f)²: 1e-6 at 10 Hz.
+RIGID_REGULARISATION_HZ = 0.01
+
+
+def regularise_rigid_modes(system: rotation.ModalSystem,
+                           frequency_hz: float = RIGID_REGULARISATION_HZ) -> rotation.ModalSystem:
+    """The system with modes of f0 < 1 Hz given f0 = ``frequency_hz`` (see above)."""
+    rigid = system.omega0 < rotation.RIGID_OMEGA
+    if not rigid.any():
+        return system
+    stiffness = system.stiffness.copy()
+    index = np.flatnonzero(rigid)
+    stiffness[index, index] = (2 * np.pi * frequency_hz) ** 2
+    return dataclasses.replace(system, stiffness=stiffness)
+
+
+class DecompositionError(RuntimeError):
+    """The pole–residue form does not reproduce the modal receptance (defective poles)."""
+
+
+#: relative accuracy with which the pole–residue form must reproduce the modal receptance
+#: (the decomposition reaches ~1e-12; a defective pole pair gives O(1) or worse)
+DECOMPOSITION_TOLERANCE = 1e-6
+#: frequencies (Hz) at which it is checked against a direct solve of eq. (24)
+CHECK_FREQUENCIES_HZ = (3.7, 47.3, 613.1, 4271.9, 14683.3)
+
+
+def decomposition_error(system: rotation.ModalSystem, omega: float, poles: np.ndarray,
+                        right: np.ndarray, left: np.ndarray,
+                        frequencies_hz=CHECK_FREQUENCIES_HZ) -> float:
+    """Largest relative difference between Σ_k r_k l_kᵀ/(iω − λ_k) and the direct inverse of
+    the modal dynamic stiffness (eq. 24) at ``frequencies_hz`` (max-norm per frequency)."""
+    w = 2 * np.pi * np.asarray(frequencies_hz, dtype=float)
+    exact = np.linalg.inv(system.dynamic_stiffness(omega, w))            # (f, m, m)
+    kernel = 1.0 / (1j * w[:, None] - poles[None, :])                    # (f, pole)
+    approx = (right.T[None, :, :] * kernel[:, None, :]) @ left
+    scale = np.abs(exact).max(axis=(1, 2))
+    return float(np.max(np.abs(approx - exact).max(axis=(1, 2)) / scale))
 
 
 def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
                        damping: Mapping[str, float] | None):
-    """Poles, modal, force and contact residues of one model and signed harmonic."""
+    """Poles, modal, force and contact residues of one model and signed harmonic.
+
+    The decomposition is checked against direct solves (:func:`decomposition_error`); a
+    defective or nearly defective pole set (left after the rigid-mode regularisation) raises
+    :class:`DecompositionError` naming wheel, model, n and speed instead of returning
+    inaccurate residues.
+    """
     frame, effects, moving = MODEL_SYSTEMS[model]
-    system = rotation.modal_system(modes, n, frame, effects, damping)
-    poles, right, left = pole_residue(system, 0.0 if frame == "lagrangian" else omega)
+    system = regularise_rigid_modes(rotation.modal_system(modes, n, frame, effects, damping))
+    frame_omega = 0.0 if frame == "lagrangian" else omega
+    poles, right, left = pole_residue(system, frame_omega)
+    error = decomposition_error(system, frame_omega, poles, right, left)
+    if not error <= DECOMPOSITION_TOLERANCE:          # also catches NaN
+        raise DecompositionError(
+            f"{modes.attrs.get('name', 'wheel')}, model {model}, n = {n}, "
+            f"{rotation.train_speed_kmh(omega, float(modes.attrs['r0'])):g} km/h: the "
+            f"pole-residue form misses the direct solve by {error:.1e} (relative; tolerance "
+            f"{DECOMPOSITION_TOLERANCE:g}): defective or nearly repeated poles (e.g. undamped "
+            f"rigid-body modes); check the modes (f0, damping) or use direct_contact_mobility")
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
         poles = poles - 1j * n * omega
     phi = contact_shape(modes, n)                                    # (mode, direction)
@@ -185,12 +251,14 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     return ds
 
 
-def sample(mob: xr.Dataset, frequency, chunk: int = 512, per_harmonic: bool = False,
+def sample(mob: xr.Dataset, frequency, chunk: int = 32, per_harmonic: bool = False,
            rigid_body: bool = True) -> xr.DataArray:
     """Contact mobility Y (model, frequency, direction, force_direction) in m s-1 N-1.
 
     Y(ω) = iω [Σ_{n,k} R_k/(iω − λ_k) + rigid/(iω)²], evaluated in frequency chunks (memory
-    ∝ chunk × poles) as one matrix product per chunk. ``per_harmonic`` keeps n (no rigid body).
+    ∝ chunk × poles) as one matrix product per chunk; small chunks keep the Cauchy matrix
+    1/(iω − λ_k) in cache (32 rows: ~2.8× faster than 512). ``per_harmonic`` keeps n (no rigid
+    body).
     """
     frequency = np.atleast_1d(np.asarray(frequency, dtype=float))
     poles = mob["poles"].values                                      # (model, n, pole)

@@ -10,7 +10,9 @@ and every modal matrix of −n is the complex conjugate of the stored +n one.
 
 from __future__ import annotations
 
+import multiprocessing
 import warnings
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import scipy.linalg as sla
@@ -24,6 +26,10 @@ LABELS = np.array(fe.COMPONENTS)
 RADIAL_TAGS = ("tread",)
 AXIAL_TAGS = ("web_face", "rim_face")
 SHIFT_HZ = 1.0  # shift-invert at σ = −(2π·1 Hz)²: K − σM is definite even with rigid modes
+
+
+class ModalBasisError(RuntimeError):
+    """The modal basis is incomplete (eigen-solver failure); the message names wheel, n, fix."""
 
 
 def frequencies_hz(eigenvalues: np.ndarray) -> np.ndarray:
@@ -66,12 +72,14 @@ def _eigen(K, M, k: int, wheel: str, n: int):
     opinv = spla.LinearOperator(K.shape, matvec=lu.solve, dtype=float)
     v0 = np.random.default_rng(12345).standard_normal(size)
     try:
+        # tol 1e-10: eigenvalues agree with tol=0 (machine precision) to ~1e-14, ~40 % faster
         vals, vecs = spla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0, OPinv=opinv,
-                                ncv=min(size, max(2 * k + 1, k + 32)))
+                                ncv=min(size, max(2 * k + 1, k + 32)), tol=1e-10)
     except spla.ArpackNoConvergence as exc:
-        vals, vecs = exc.eigenvalues, exc.eigenvectors
-        warnings.warn(f"{wheel}, n = {n}: only {vals.size} of {k} modes converged",
-                      stacklevel=3)
+        raise ModalBasisError(
+            f"{wheel}, n = {n}: the eigen-solver (ARPACK shift-invert) did not converge: only "
+            f"{exc.eigenvalues.size} of {k} modes; lower modes.fmax_hz or coarsen the mesh "
+            f"(mesh.max_size), and report the case if it persists") from None
     order = np.argsort(vals)
     return vals[order], vecs[:, order]
 
@@ -87,6 +95,24 @@ def solve_harmonic(mats, n: int, k: int, wheel: str = "?"):
     K, M, T = reduced_system(mats, n)
     vals, vecs = _eigen(K, M, min(k, K.shape[0]), wheel, n)
     return frequencies_hz(vals), T @ vecs
+
+
+def hermitian_projection(A, phi: np.ndarray) -> np.ndarray:
+    """φ_n^H A φ_n (mode, mode2) of the physical shapes φ_n = S φ̃, S = diag(1, i, 1) per node.
+
+    Real arithmetic: with φ̃ = a + t (t the u_θ rows, a the others), S φ̃ = a + i t and, for
+    A = A_re + i A_im, φ^H A φ = (a − i t)ᵀ A (a + i t), built from A a and A t.
+    """
+    theta = np.zeros(phi.shape[0], dtype=bool)
+    theta[1::3] = True
+    a = np.where(theta[:, None], 0.0, phi)
+    t = np.where(theta[:, None], phi, 0.0)
+    parts = [A] if not np.iscomplexobj(A.data) else [A.real, A.imag]
+    out = []
+    for part in parts:
+        Aa, At = part @ a, part @ t
+        out.append((a.T @ Aa + t.T @ At) + 1j * (a.T @ At - t.T @ Aa))
+    return out[0] if len(out) == 1 else out[0] + 1j * out[1]
 
 
 def surface_operator(mesh: xr.Dataset, tags, n_dof: int, order: int = 4):
@@ -151,14 +177,93 @@ def nodal_circles(uz_path: np.ndarray, threshold: float = 0.1) -> np.ndarray:
     return counts
 
 
+#: Matrices dataset seen by the worker processes of :func:`_map_harmonics` (set before fork).
+#: (mesh, matrices) seen by the worker processes of :func:`_map_harmonics` (set before fork).
+_WORKER_DATA: tuple[xr.Dataset, xr.Dataset] | None = None
+
+
+def _count_task(n: int, fmax: float, data=None) -> tuple[int, int]:
+    """(modes below fmax, reduced size) of harmonic n."""
+    _, mats = _WORKER_DATA if data is None else data
+    K, M, _ = reduced_system(mats, n)
+    return count_below(K, M, fmax), K.shape[0]
+
+
+def _solve_task(n: int, k: int, wheel: str, data=None):
+    """solve_harmonic and the modal projections of harmonic n (in a worker): (f, projections
+    (see :func:`project_harmonic`), warning messages raised there)."""
+    mesh, mats = _WORKER_DATA if data is None else data
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        f, vecs = solve_harmonic(mats, n, k, wheel)
+    return f, project_harmonic(mesh, mats, n, vecs[:, :k]), [str(w.message) for w in caught]
+
+
+def _map_harmonics(task, harmonics, data, workers: int, *args) -> dict:
+    """{n: task(n, *args)} over the harmonics, in ``workers`` forked processes if > 1.
+
+    Each harmonic is independent (its own factorisation, eigensolve and projections), so the
+    parallel results are those of the serial loop. Workers inherit ``data`` = (mesh, mats) by
+    fork (no copy) and return only the small modal arrays.
+    """
+    serial = workers <= 1 or len(harmonics) <= 1
+    if serial or "fork" not in multiprocessing.get_all_start_methods():
+        return {n: task(n, *args, data) for n in harmonics}
+    global _WORKER_DATA
+    _WORKER_DATA = data
+    try:
+        with ProcessPoolExecutor(min(workers, len(harmonics)),
+                                 mp_context=multiprocessing.get_context("fork")) as pool:
+            futures = {n: pool.submit(task, n, *args) for n in harmonics}
+            return {n: future.result() for n, future in futures.items()}
+    finally:
+        _WORKER_DATA = None
+
+
+def project_harmonic(mesh: xr.Dataset, mats: xr.Dataset, n: int, vecs: np.ndarray) -> dict:
+    """Mass-normalised shapes of harmonic n (dof, mode) reduced to the arrays of modes.nc.
+
+    Returns per-n arrays: gyroscopic, centrifugal, geometric_stiffness (mode, mode2),
+    surface_gram_radial / _axial (mode, mode2), contact_shape (mode, 2), point_shape
+    (mode, point, 3), boundary_shape (bnode, 3, mode), kinetic_fraction (mode, 3),
+    nodal_circles (mode; before the axial-label mask).
+    """
+    n_dof = int(mats.attrs["n_dof"])
+    count = vecs.shape[1]
+    M = fe.matrix(mats, "M")
+    phi = _mass_normalise(vecs, M)
+    out = {"gyroscopic": hermitian_projection(fe.matrix(mats, "G"), phi),
+           "centrifugal": hermitian_projection(fe.matrix(mats, "B"), phi),
+           "geometric_stiffness": (hermitian_projection(fe.geometric_stiffness(mats, n=n), phi)
+                                   if "Kg0" in mats else np.zeros((count, count), complex))}
+    for name, tags in (("surface_gram_radial", RADIAL_TAGS), ("surface_gram_axial", AXIAL_TAGS)):
+        P, w = surface_operator(mesh, tags, n_dof)
+        area = float(w.sum())
+        un = P @ phi
+        out[name] = (un.T * w) @ un / area if area > 0 else np.zeros((count, count))
+    contact = int(mesh.attrs["contact_node"])
+    web_centre = int(mesh.attrs.get("web_centre_node", contact))
+    nodal = phi.reshape(-1, 3, count)
+    out["contact_shape"] = nodal[contact][[0, 2]].T
+    out["point_shape"] = np.stack([(nodal[node] * np.array([1, 1j, 1])[:, None]).T
+                                   for node in (contact, web_centre)], axis=1)
+    out["boundary_shape"] = nodal[np.unique(mesh["boundary_edges"].values)]
+    out["kinetic_fraction"] = np.einsum("ncm,ncm->mc", nodal, (M @ phi).reshape(-1, 3, count))
+    path = face_path(mesh)
+    out["nodal_circles"] = (nodal_circles(nodal[path, 2]) if path.size
+                            else np.full(count, -1, dtype=np.int64))
+    return out
+
+
 def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
-                fmax: float = 15000.0) -> xr.Dataset:
+                fmax: float = 15000.0, workers: int = 1) -> xr.Dataset:
     """Non-rotating modes for each n ≥ 0 with their modal projections (modes contract).
 
     Every mode below ``fmax`` (Hz) of every n is found (counted exactly by Sylvester's inertia,
     :func:`count_below`); every n holds the same number of modes (the largest count), the
-    extras above fmax flagged by ``below_fmax``. Warns (naming wheel
-    and n) when fewer modes converge than asked.
+    extras above fmax flagged by ``below_fmax``. Raises :class:`ModalBasisError` (naming wheel
+    and n) when the eigen-solver does not converge or the basis would miss a mode below fmax.
+    ``workers`` > 1 solves the harmonics in that many forked processes (same results).
     """
     harmonics = [int(n) for n in harmonics]
     if not harmonics or min(harmonics) < 0:
@@ -169,63 +274,47 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                          f"got {fmax}")
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
-    counts = {}
-    for n in harmonics:
-        K, M, _ = reduced_system(mats, n)
-        counts[n] = count_below(K, M, fmax)
+    counted = _map_harmonics(_count_task, harmonics, (mesh, mats), workers, fmax)
+    counts = {n: c for n, (c, _) in counted.items()}
+    sizes = {n: size for n, (_, size) in counted.items()}
     count = max(1, *counts.values())
-    solved = {n: solve_harmonic(mats, n, count, wheel) for n in harmonics}
+    short = {n: size for n, size in sizes.items() if size < count}
+    if short:           # checked before the (expensive) eigen-solutions
+        n, size = next(iter(short.items()))
+        worst = max(counts, key=counts.get)
+        raise ModalBasisError(
+            f"{wheel}, n = {n}: only {size} degrees of freedom, fewer than the {count} modes "
+            f"below fmax = {fmax:g} Hz of n = {worst} that every n must hold; refine the mesh "
+            f"(mesh.max_size) or lower modes.fmax_hz")
+    solved = {}
+    for n, (f, parts, messages) in _map_harmonics(_solve_task, harmonics, (mesh, mats),
+                                                  workers, count, wheel).items():
+        for message in messages:
+            warnings.warn(message, stacklevel=2)
+        solved[n] = (f, parts)
     for n, (f, _) in solved.items():
         if np.count_nonzero(f < fmax) < counts[n]:
-            warnings.warn(f"{wheel}, n = {n}: {np.count_nonzero(f < fmax)} modes below fmax "
-                          f"converged, {counts[n]} expected", stacklevel=2)
-    available = min(f.size for f, _ in solved.values())
-    if available < count:
-        warnings.warn(f"{wheel}: only {available} modes for some n, fewer than the {count} "
-                      f"below fmax; keeping the first {available} for every n", stacklevel=2)
-        count = available
+            raise ModalBasisError(
+                f"{wheel}, n = {n}: the basis does not reach fmax = {fmax:g} Hz: "
+                f"{np.count_nonzero(f < fmax)} modes below it converged, {counts[n]} exist "
+                f"(Sylvester count); lower modes.fmax_hz or change the mesh (mesh.max_size)")
 
-    M = fe.matrix(mats, "M")
-    G = fe.matrix(mats, "G")
-    Bc = fe.matrix(mats, "B")
-    S = fe.tilde_transform(n_dof)
-    has_kg = "Kg0" in mats
-    Pr, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
-    Pa, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
+    _, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
+    _, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
     S_radial, S_axial = float(wr.sum()), float(wa.sum())
     bnodes = np.unique(mesh["boundary_edges"].values)
-    path = face_path(mesh)
     contact = int(mesh.attrs["contact_node"])
     web_centre = int(mesh.attrs.get("web_centre_node", contact))
-    shape = (len(harmonics), count)
-    out = {k: np.zeros(shape) for k in ("f0",)}
-    gyro, cent, geom = (np.zeros((*shape, count), complex) for _ in range(3))
-    gram_r, gram_a = np.zeros((*shape, count)), np.zeros((*shape, count))
-    contact_shape = np.zeros((*shape, 2))
-    point_shape = np.zeros((*shape, 2, 3), complex)
-    boundary = np.zeros((len(harmonics), bnodes.size, 3, count))
-    kinetic = np.zeros((*shape, 3))
-    circles = np.full(shape, -1, dtype=np.int64)
-    for i, n in enumerate(harmonics):
-        f, vecs = solved[n]
-        phi = _mass_normalise(vecs[:, :count], M)
-        out["f0"][i] = f[:count]
-        physical = S @ phi
-        gyro[i] = physical.conj().T @ (G @ physical)
-        cent[i] = physical.conj().T @ (Bc @ physical)
-        if has_kg:
-            geom[i] = physical.conj().T @ (fe.geometric_stiffness(mats, n=n) @ physical)
-        for gram, P, w, area in ((gram_r, Pr, wr, S_radial), (gram_a, Pa, wa, S_axial)):
-            un = P @ phi
-            gram[i] = (un.T * w) @ un / area if area > 0 else 0.0
-        nodal = phi.reshape(-1, 3, count)
-        contact_shape[i] = nodal[contact][[0, 2]].T
-        for p, node in enumerate((contact, web_centre)):
-            point_shape[i, :, p] = (nodal[node] * np.array([1, 1j, 1])[:, None]).T
-        boundary[i] = nodal[bnodes]
-        kinetic[i] = np.einsum("ncm,ncm->mc", nodal, (M @ phi).reshape(-1, 3, count))
-        if path.size:
-            circles[i] = nodal_circles(nodal[path, 2])
+    out = {"f0": np.stack([solved[n][0][:count] for n in harmonics])}
+
+    def stacked(name):
+        return np.stack([solved[n][1][name] for n in harmonics])
+
+    gyro, cent, geom = (stacked(k) for k in ("gyroscopic", "centrifugal", "geometric_stiffness"))
+    gram_r, gram_a = stacked("surface_gram_radial"), stacked("surface_gram_axial")
+    contact_shape, point_shape = stacked("contact_shape"), stacked("point_shape")
+    boundary, kinetic = stacked("boundary_shape"), stacked("kinetic_fraction")
+    circles = stacked("nodal_circles").astype(np.int64)
     label = LABELS[np.argmax(kinetic, axis=-1)]
     circles[label != "axial"] = -1
     below = out["f0"] < fmax

@@ -43,6 +43,8 @@ import scipy.sparse
 import scipy.special
 import xarray as xr
 
+from rollnoise import datasets
+
 AIR_DENSITY = 1.2
 SOUND_SPEED = 343.0
 _CHUNK = 100_000  # (points × φ) per kernel work array: cache-sized
@@ -239,13 +241,17 @@ class _Operators:
 
 def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_max: int, *,
                        n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
-                       n_phi: int | None = None) -> _Operators:
+                       n_phi: int | None = None, contract=None) -> _Operators:
     """Element integrals ∫_e H_n N_a r′ds′, ∫_e G_n N_a r′ds′ for rows (ring points) × elements.
 
     ``row_node`` (rows,) is the boundary node index of each row (−1 for interior CHIEF rings):
     rows on an element use the split rule at their local node (log singularity); rows closer than
     ``near_factor`` element lengths use it at the nearest point; all other pairs ``n_gauss``
     Gauss points. Also returns C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature.
+
+    ``contract = (orders (K,), q (K, element·3, rhs))`` saves memory: H is then assembled to
+    nodes, H (N+1, rows, node), and G is returned applied to q, G (K, rows, rhs) with
+    G[k] = ∫G_{orders[k]} q_k; neither element-local array is stored.
     """
     X = boundary.coordinates()
     E = boundary.n_elements
@@ -258,8 +264,14 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
     gr, gz, gj, gnr, gnz, gN = element_points(X, xg)  # (E, g)
     wreg = (wg * gj * gr)[..., None] * gN  # (E, g, 3)
 
-    Hloc = np.empty((n_max + 1, M, E, 3), complex)
-    Gloc = np.empty((n_max + 1, M, E, 3), complex)
+    if contract is None:
+        Hloc = np.empty((n_max + 1, M, E, 3), complex)
+        Gloc = np.empty((n_max + 1, M, E, 3), complex)
+    else:
+        orders, qv = contract
+        S = incidence(boundary)
+        Hloc = np.zeros((n_max + 1, M, boundary.n_nodes), complex)  # nodal H
+        Gloc = np.zeros((len(orders), M, qv.shape[-1]), complex)  # G applied to q
     cstat = np.ones(M)
     order = np.argsort(row_r)
     rows_per_chunk = max(1, _ROW_CHUNK // (E * n_gauss * n_phi_max))
@@ -272,8 +284,13 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
             np.broadcast_to(gr, shape).ravel(), np.broadcast_to(gz, shape).ravel(),
             np.broadcast_to(gnr, shape).ravel(), np.broadcast_to(gnz, shape).ravel(),
             k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max))
-        Hloc[:, s] = np.einsum("meqn,eqa->nmea", H.reshape(*shape, -1), wreg)
-        Gloc[:, s] = np.einsum("meqn,eqa->nmea", G.reshape(*shape, -1), wreg)
+        Hc = np.einsum("meqn,eqa->nmea", H.reshape(*shape, -1), wreg)
+        Gc = np.einsum("meqn,eqa->nmea", G.reshape(*shape, -1), wreg)
+        if contract is None:
+            Hloc[:, s], Gloc[:, s] = Hc, Gc
+        else:
+            Hloc[:, s] = (S.T @ Hc.reshape(-1, 3 * E).T).T.reshape(n_max + 1, s.size, -1)
+            Gloc[:, s] = Gc.reshape(n_max + 1, s.size, 3 * E)[orders] @ qv
         cstat[s] += np.einsum("meq,eq->m", h0.reshape(shape), wreg.sum(-1))
 
     # special pairs: singular (row node on the element) and near-singular
@@ -292,8 +309,20 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
         G, H, h0 = ring_kernels(
             np.repeat(row_r[im], q), np.repeat(row_z[im], q), sr.ravel(), sz.ravel(),
             snr.ravel(), snz.ravel(), k, n_max, n_phi_max)
-        Hloc[:, im, ie] = np.einsum("pqn,pqa->npa", H.reshape(im.size, q, -1), wsp)
-        Gloc[:, im, ie] = np.einsum("pqn,pqa->npa", G.reshape(im.size, q, -1), wsp)
+        H_sp = np.einsum("pqn,pqa->npa", H.reshape(im.size, q, -1), wsp)
+        G_sp = np.einsum("pqn,pqa->npa", G.reshape(im.size, q, -1), wsp)
+        if contract is None:
+            Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
+        else:  # replace the regular-rule contribution of these pairs
+            shape = (im.size, n_gauss)
+            G, H, _ = ring_kernels(
+                np.repeat(row_r[im], n_gauss), np.repeat(row_z[im], n_gauss), gr[ie].ravel(),
+                gz[ie].ravel(), gnr[ie].ravel(), gnz[ie].ravel(), k, n_max, n_phi_max)
+            H_sp -= np.einsum("pqn,pqa->npa", H.reshape(*shape, -1), wreg[ie])
+            G_sp -= np.einsum("pqn,pqa->npa", G.reshape(*shape, -1), wreg[ie])
+            np.add.at(Hloc, (slice(None), im[:, None], boundary.elements[ie]), H_sp)
+            qe = qv.reshape(len(orders), E, 3, -1)[:, ie]  # (K, P, 3, rhs)
+            np.add.at(Gloc, (slice(None), im), np.einsum("kpa,kpar->kpr", G_sp[orders], qe))
         c_new = np.einsum("pq,pq->p", h0.reshape(im.size, q), wsp.sum(-1))
         _, h0_reg = static_ring_kernels(
             np.broadcast_to(row_r[im, None], (im.size, n_gauss)),
@@ -431,22 +460,21 @@ def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int 
     yr, yz, jac, nr, nz, N = element_points(boundary.coordinates(), xg)
     arg = k * yr[None] * sin_t[:, None, None]  # (T, E, g)
     orders = np.abs(n_values)
-    J = bessel_j_orders(int(orders.max()) + 1, arg)
-    Jn = J[orders]
-    dJn = 0.5 * (np.where(orders[:, None, None, None] > 0, J[np.abs(orders - 1)], -J[1])
-                 - J[orders + 1])  # J_n′ = (J_{n−1} − J_{n+1})/2, J_{−1} = −J_1
-    phase = np.exp(1j * k * yz[None] * mu[:, None, None])[None]  # (1, T, E, g)
-    sign = np.where(n_values < 0, (-1.0) ** orders, 1.0)  # J_{-n} = (-1)^n J_n
-    ipow = (1j ** n_values * sign)[:, None, None, None]
-    Efun = ipow * Jn * phase
-    dE = ipow * phase * (k * sin_t[None, :, None, None] * nr[None, None] * dJn
-                         + 1j * k * mu[None, :, None, None] * nz[None, None] * Jn)
+    J = bessel_j_orders(int(orders.max()) + 1, arg)  # (orders, T, E, g)
+    phase = np.exp(1j * k * yz[None] * mu[:, None, None])  # (T, E, g)
     wq = 0.5 * (wg * jac * yr)[..., None] * N  # (E, g, 3)
-    Fp_local = np.einsum("nteg,ega->ntea", dE, wq)
-    Fq = -np.einsum("nteg,ega->ntea", Efun, wq)
     S = incidence(boundary)
-    Fp = (S.T @ Fp_local.reshape(-1, 3 * boundary.n_elements).T).T.reshape(
-        len(n_values), n_theta, boundary.n_nodes)
+    Fp = np.empty((n_values.size, n_theta, boundary.n_nodes), complex)
+    Fq = np.empty((n_values.size, n_theta, boundary.n_elements, 3), complex)
+    for i, order in enumerate(orders):  # one n at a time: bounded memory
+        dJ = 0.5 * ((J[order - 1] if order > 0 else -J[1]) - J[order + 1])  # J_n′
+        # E_{−n} = E_n: i^{−n} J_{−n} = i^{−n} (−1)^n J_n = iⁿ J_n
+        ipow_phase = (1j ** order) * phase
+        E_fun = ipow_phase * J[order]
+        dE = ipow_phase * (k * sin_t[:, None, None] * nr[None] * dJ
+                           + 1j * k * mu[:, None, None] * nz[None] * J[order])
+        Fp[i] = (S.T @ np.einsum("teg,ega->tea", dE, wq).reshape(n_theta, -1).T).T
+        Fq[i] = -np.einsum("teg,ega->tea", E_fun, wq)
     return Fp, Fq, wt
 
 
@@ -499,11 +527,13 @@ class RadiationProblem:
         self.row_node = np.concatenate([np.arange(n), np.full(self.chief_r.size, -1)])
         self.incidence = incidence(boundary)
 
-    def system(self, frequency: float, n_max: int):
-        """Matrices A (N+1, rows, node) and B (N+1, rows, element·3): A p = B q, q = −ikρ0c0 v."""
+    def system(self, frequency: float, n_max: int, contract=None):
+        """Matrices A (N+1, rows, node), B (N+1, rows, element·3) with A p = B q, q = −ikρ0c0 v,
+        and C_static (rows,). With ``contract = (orders, q)`` (see :func:`integral_operators`)
+        returns A and B q (K, rows, rhs) instead, without storing B."""
         k = 2 * np.pi * frequency / self.c0
         ops = integral_operators(self.boundary, self.row_r, self.row_z, self.row_node, k, n_max,
-                                 **self.opts)
+                                 contract=contract, **self.opts)
         n = self.boundary.n_nodes
         c = ops.c_static[:n]
         if np.any(c > 1 + 1e-6) or np.any(c < -1e-6):
@@ -513,10 +543,18 @@ class RadiationProblem:
                 "(outward normal (dz/ds, -dr/ds)) and be closed (or end on the axis)")
         rows = self.row_r.size
         E3 = 3 * self.boundary.n_elements
-        A = -(self.incidence.T @ ops.H.reshape(-1, E3).T).T.reshape(n_max + 1, rows, n)
+        if contract is None:
+            A = -(self.incidence.T @ ops.H.reshape(-1, E3).T).T.reshape(n_max + 1, rows, n)
+        else:
+            A = ops.H
+            A *= -1.0
         A[:, np.arange(n), np.arange(n)] += c
-        B = -ops.G.reshape(n_max + 1, rows, E3)
-        return A, B, ops
+        if contract is not None:
+            return A, ops.G
+        ops.H = None  # free the element-local H before the solve (memory)
+        B = ops.G.reshape(n_max + 1, rows, E3)
+        B *= -1.0
+        return A, B, ops.c_static
 
     def solve(self, frequency: float, n_values, velocity) -> RadiationResult:
         """Solve for harmonics ``n_values`` with element-wise normal velocities.
@@ -534,13 +572,12 @@ class RadiationProblem:
                              f"got {np.shape(velocity)}")
         k = 2 * np.pi * frequency / self.c0
         orders = np.abs(n_values)
-        A, B, _ = self.system(frequency, int(orders.max()))
         q = (-1j * k * self.rho0 * self.c0) * v.reshape(n_values.size, 3 * E, -1)
+        A, Gq = self.system(frequency, int(orders.max()), contract=(orders, q))
         p = np.empty((n_values.size, self.boundary.n_nodes, q.shape[-1]), complex)
         for i, order in enumerate(orders):  # one QR per harmonic, all right-hand sides at once
             Q, Rm = scipy.linalg.qr(A[order], mode="economic", check_finite=False)
-            p[i] = scipy.linalg.solve_triangular(Rm, Q.conj().T @ (B[order] @ q[i]),
-                                                 check_finite=False)
+            p[i] = scipy.linalg.solve_triangular(Rm, -(Q.conj().T @ Gq[i]), check_finite=False)
         Fp, Fq, wt = far_field_operators(self.boundary, k, n_values)
         F = Fp @ p + Fq.reshape(n_values.size, wt.size, 3 * E) @ q
         scale = np.pi / (self.rho0 * self.c0)
@@ -630,9 +667,59 @@ def _tag_names(mesh: xr.Dataset) -> list[str]:
     return str(meanings).split()
 
 
+def _merge_rigid_runs(fe_nodes, tags, X, lengths, rigid, target):
+    """Boundary segments: every FE edge, except that consecutive straight collinear edges of
+    one rigid surface (v = 0: bore, axle) are merged into straight segments up to ``target`` long
+    (the BEM need not resolve an FE mesh finer than the wavelength where nothing vibrates).
+
+    Returns a list of (FE nodes (start, middle, end), X (3, 2), tag, first edge, composite).
+    """
+    chord = X[:, 2] - X[:, 0]
+    straight = np.linalg.norm(X[:, 1] - 0.5 * (X[:, 0] + X[:, 2]), axis=1) < 1e-9 * lengths
+    direction = chord / np.linalg.norm(chord, axis=1, keepdims=True)
+    by_start = {int(a): e for e, a in enumerate(fe_nodes[:, 0])}
+    successor = np.array([by_start.get(int(b), -1) for b in fe_nodes[:, 2]])
+
+    def joins(e):  # edge e continues into its successor as one straight rigid line
+        f = successor[e]
+        return (f >= 0 and rigid[e] and rigid[f] and straight[e] and straight[f]
+                and tags[e] == tags[f] and direction[e] @ direction[f] > 1 - 1e-12)
+
+    has_pred = np.zeros(len(fe_nodes), bool)
+    for e in range(len(fe_nodes)):
+        if joins(e):
+            has_pred[successor[e]] = True
+    segments, seen = [], np.zeros(len(fe_nodes), bool)
+    for e0 in [*np.flatnonzero(~has_pred), *range(len(fe_nodes))]:
+        if seen[e0]:
+            continue
+        run = [e0]
+        seen[e0] = True
+        while joins(run[-1]) and not seen[successor[run[-1]]]:
+            run.append(successor[run[-1]])
+            seen[run[-1]] = True
+        if len(run) == 1:
+            segments.append((fe_nodes[e0], X[e0], tags[e0], e0, False))
+            continue
+        chunk = [run[0]]
+        for e in [*run[1:], None]:
+            if e is not None and lengths[chunk + [e]].sum() <= target * (1 + 1e-9):
+                chunk.append(e)
+                continue
+            a, b = fe_nodes[chunk[0], 0], fe_nodes[chunk[-1], 2]
+            Xa, Xb = X[chunk[0], 0], X[chunk[-1], 2]
+            if len(chunk) == 1:
+                segments.append((fe_nodes[chunk[0]], X[chunk[0]], tags[chunk[0]], chunk[0], False))
+            else:
+                segments.append((np.array([a, a, b]), np.stack([Xa, 0.5 * (Xa + Xb), Xb]),
+                                 tags[chunk[0]], chunk[0], True))
+            chunk = [e] if e is not None else []
+    return segments
+
+
 def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
                        elements_per_wavelength: float = 6.0, c0: float = SOUND_SPEED,
-                       subdivide: int = 1) -> xr.Dataset:
+                       subdivide: int = 1, rigid_max_length: float = 0.05) -> xr.Dataset:
     """BEM boundary of a mesh dataset (``boundary_edges``, ``edge_tag``; mesh contract).
 
     Every quadratic FE boundary edge becomes m BEM elements, m = ``subdivide``·max(1,
@@ -641,7 +728,9 @@ def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
     (``source_node``/``source_weight``: the FE nodes and shape-function weights of each BEM
     node). Edges on the axis r = 0 (tag ``axis`` or all nodes at r = 0) are left out. The hub
     bore is kept as a rigid surface (v = 0; tags in :data:`RIGID_TAGS`, also the axle of a
-    wheelset, whose radiation the paper excludes) so that Γ stays closed.
+    wheelset, whose radiation the paper excludes) so that Γ stays closed; straight runs of a
+    rigid surface are merged into elements up to min(λ/epw, ``rigid_max_length``) long
+    (0 disables merging).
     """
     for key in ("r", "z", "boundary_edges", "edge_tag"):
         if key not in mesh:
@@ -663,28 +752,36 @@ def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
     lengths = element_lengths(Boundary(r, z, fe_nodes, tags))
     h = c0 / (frequency_max * elements_per_wavelength)
     m = int(subdivide) * np.maximum(1, np.ceil(lengths / h - 1e-9).astype(int))
+    rigid = np.isin(tags, [names.index(t) for t in RIGID_TAGS if t in names])
+    segments = _merge_rigid_runs(fe_nodes, tags, X, lengths, rigid,
+                                 min(h, rigid_max_length) / int(subdivide))
 
-    corner_ids = np.unique(fe_nodes[:, [0, 2]])
+    corner_ids = np.unique([[seg[0][0], seg[0][2]] for seg in segments])
     bem_of_corner = {int(c): i for i, c in enumerate(corner_ids)}
     node_r, node_z = list(r[corner_ids]), list(z[corner_ids])
     src_node = [[int(c), int(c), int(c)] for c in corner_ids]
     src_w = [[1.0, 0.0, 0.0] for _ in corner_ids]
     elements, el_tag, el_edge = [], [], []
-    for e in range(len(fe_nodes)):  # per FE edge (a few hundred): build the index lists
-        xi = np.linspace(-1.0, 1.0, 2 * m[e] + 1)
+    for nodes, Xe, tag, edge, composite in segments:  # a few hundred: build the index lists
+        me = 1 if composite else m[edge]
+        xi = np.linspace(-1.0, 1.0, 2 * me + 1)
         N, _ = shape_functions(xi[1:-1])
-        inner = N @ X[e]
+        inner = N @ Xe
         first = len(node_r)
         node_r += list(inner[:, 0])
         node_z += list(inner[:, 1])
-        src_node += [list(fe_nodes[e])] * len(inner)
-        src_w += N.tolist()
-        ids = np.concatenate([[bem_of_corner[int(fe_nodes[e, 0])]],
-                              first + np.arange(len(inner)),
-                              [bem_of_corner[int(fe_nodes[e, 2])]]])
-        elements += [ids[2 * j:2 * j + 3] for j in range(m[e])]
-        el_tag += [tags[e]] * m[e]
-        el_edge += [e] * m[e]
+        if composite:  # rigid straight run (v = 0): linear weights between its end nodes
+            t = 0.5 * (xi[1:-1] + 1.0)
+            src_node += [[nodes[0], nodes[0], nodes[2]]] * len(inner)
+            src_w += np.stack([1.0 - t, 0.0 * t, t], -1).tolist()
+        else:
+            src_node += [list(nodes)] * len(inner)
+            src_w += N.tolist()
+        ids = np.concatenate([[bem_of_corner[int(nodes[0])]], first + np.arange(len(inner)),
+                              [bem_of_corner[int(nodes[2])]]])
+        elements += [ids[2 * j:2 * j + 3] for j in range(me)]
+        el_tag += [tag] * me
+        el_edge += [edge] * me
     b = Boundary(np.clip(node_r, 0.0, None), np.asarray(node_z), np.asarray(elements),
                  np.asarray(el_tag))
     nr = np.empty((b.n_elements, 3))
@@ -816,7 +913,8 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
       σ = W/(ρ0c0 S⟨v²⟩) with S⟨v²⟩ = π∫|ψ|² r ds over that surface.
     - ``sigma_radial``/``sigma_axial`` (the curves for eq. 36): the mean of the per-mode σ over the
       modes below fmax labelled radial (resp. axial), each thus normalised to unit ⟨v²⟩ on its
-      surface; where an n has no mode of that label, the mean over all its modes below fmax.
+      surface; where an n has no mode of that label, the mean over all its modes below fmax
+      (NaN if it has none).
 
     ``workers`` > 1 solves frequency chunks in that many processes (set OPENBLAS_NUM_THREADS=1).
     """
@@ -856,10 +954,13 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     tasks = []
     for bds, idx in groups.values():  # interleaved frequency chunks, one CHIEF set per group
         fmax = float(frequencies[idx].max())
-        for w in range(max(1, min(workers, len(idx)))):
-            part = idx[w::max(1, workers)]
+        chunks = 1 if workers <= 1 else min(len(idx), 3 * workers)  # small tail per worker
+        for w in range(chunks):
+            part = idx[w::chunks]
             tasks.append((part, (bds, sel[["boundary_shape"]], frequencies[part], fmax, rho0, c0,
                                  chief_seed)))
+    # largest first (cost ~ elements² per frequency) so that the last task to start is short
+    tasks.sort(key=lambda t: -len(t[0]) * t[1][0].sizes["bem_element"] ** 2)
     if workers > 1 and len(tasks) > 1:
         import concurrent.futures
         import multiprocessing
@@ -879,22 +980,30 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
         use = below & (labels == label)
         use = np.where(use.any(-1, keepdims=True), use, below)[:, None, :]
         use = use & np.isfinite(sig)
-        return np.where(use, sig, 0.0).sum(-1) / np.maximum(use.sum(-1), 1)
+        count = use.sum(-1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(count > 0, np.where(use, sig, 0.0).sum(-1) / count, np.nan)
 
-    def var(dims, data, long_name, units):
-        return dims, data, {"long_name": long_name, "units": units}
+    def var(dims, data, long_name, units, missing=None):
+        attrs = {"long_name": long_name, "units": units}
+        if missing:   # datasets.write refuses NaN unless its meaning is declared
+            attrs[datasets.MISSING_MEANING] = missing
+        return dims, data, attrs
 
+    no_mode = "NaN: this n has no mode below fmax"
+    no_motion = "NaN: the mode has no normal velocity on this surface"
     nf_, nfm = ("n", "frequency"), ("n", "frequency", "mode")
     return xr.Dataset(
         {
             "sigma_radial": var(nf_, curve(sig_r, "radial"),
-                                "radiation efficiency, radial motion of the tread", "1"),
+                                "radiation efficiency, radial motion of the tread", "1", no_mode),
             "sigma_axial": var(nf_, curve(sig_z, "axial"),
-                               "radiation efficiency, axial motion of web and rim faces", "1"),
+                               "radiation efficiency, axial motion of web and rim faces", "1",
+                               no_mode),
             "sigma_radial_mode": var(nfm, sig_r, "radiation efficiency of the mode's tread "
-                                     "normal velocity", "1"),
+                                     "normal velocity", "1", no_motion),
             "sigma_axial_mode": var(nfm, sig_z, "radiation efficiency of the mode's web and rim "
-                                    "face normal velocity", "1"),
+                                    "face normal velocity", "1", no_motion),
             "radiation_resistance": var(
                 ("n", "frequency", "mode", "mode2"), resistance,
                 "modal radiation resistance R_n, W = qdot^H R_n qdot for e^{in theta}", "s-1"),

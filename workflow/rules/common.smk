@@ -2,6 +2,7 @@
 # and the list of final outputs of the study.
 import os
 
+from rollnoise.codedeps import module_closure
 from rollnoise.config import check_config
 from rollnoise.stage_checks import check_track_stage_config
 
@@ -9,9 +10,13 @@ SRC = "src/rollnoise"
 WHEELS = config["study"]["wheels"]
 RESULTS = config.get("results_dir", "results")
 
-CONFIG_SOURCE = ", ".join(map(str, workflow.overwrite_configfiles or ["config/config.yaml"]))
-check_config(config, source=CONFIG_SOURCE)
+CONFIG_SOURCE = str(CONFIG_SOURCES)  # CONFIG_SOURCES (Snakefile): the merged config files
+check_config(config, source=CONFIG_SOURCES)
 check_track_stage_config(config, source=CONFIG_SOURCE)
+
+
+wildcard_constraints:
+    wheel="[A-Za-z0-9_-]+",  # a wheel name is one path component (keeps rules unambiguous)
 
 
 def cfg(*keys):
@@ -20,12 +25,22 @@ def cfg(*keys):
 
 
 def code(*modules):
-    """Library modules a rule imports (transitively), as inputs: editing one reruns the rule."""
-    return [f"{SRC}/{m}.py" for m in (*modules, "datasets", "__init__")]
+    """Library modules a rule uses, closed over their imports (rollnoise.codedeps), as inputs:
+    editing any module the rule reaches reruns it. List only the modules the script imports
+    directly (datasets is always included: scripts write with it)."""
+    return [f"{SRC}/{m}.py" for m in module_closure((*modules, "datasets"), SRC)]
 
 
 def wheel_file(wildcards):
     return os.path.join(config.get("wheels_dir", "config/wheels"), f"{wildcards.wheel}.yaml")
+
+
+def own_radiation(wheel):
+    """The wheel's own BEM is needed: modal radiation, or no other wheel's efficiencies borrowed
+    (radiation.efficiencies_from; the wheelset's BEM is the most expensive job of the study)."""
+    rad = config.get("radiation", {})
+    borrowed = rad.get("efficiencies_from", {}).get(wheel, wheel) != wheel
+    return rad.get("model", "efficiency") == "modal" or not borrowed
 
 
 def all_outputs():
@@ -36,9 +51,10 @@ def all_outputs():
             f"{RESULTS}/tables/natural_frequencies_{wheel}.csv",
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
-            f"{RESULTS}/{wheel}/radiation.nc",
-            f"{RESULTS}/figures/radiation_efficiency_{wheel}.png",
         ]
+        if own_radiation(wheel):
+            out += [f"{RESULTS}/{wheel}/radiation.nc",
+                    f"{RESULTS}/figures/radiation_efficiency_{wheel}.png"]
     out += campbell_outputs()  # workflow/rules/campbell.smk
     out += mobility_outputs()  # workflow/rules/mobility.smk
     out += response_outputs()  # workflow/rules/response.smk

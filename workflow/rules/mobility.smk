@@ -31,8 +31,8 @@ rule mobility:
         },
     log:
         "logs/mobility/{wheel}_{speed}.log",
-    benchmark:
-        "logs/mobility/{wheel}_{speed}.benchmark.tsv"
+    # cached between workflows (--cache); Snakemake forbids benchmark: here, the log has timing
+    cache: True
     script:
         "../scripts/mobility.py"
 
@@ -40,13 +40,17 @@ rule mobility:
 rule fig05_mobilities:
     input:
         mobility=f"{RESULTS}/straight_web/mobility/350.nc",
-        code=code("mobility"),
+        track=f"{RESULTS}/track.nc",
+        code=code("mobility", "plots_rotation"),
     output:
-        f"{RESULTS}/figures/fig05_mobilities.png",
+        report(f"{RESULTS}/figures/fig05_mobilities.png", caption="../report/fig05.rst",
+               category="Mobility"),
     params:
         frequency=config["frequency"],
     log:
         "logs/figures/fig05.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/fig05.tsv"
     script:
         "../scripts/fig_mobility.py"
 

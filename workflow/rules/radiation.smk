@@ -10,7 +10,7 @@ rule radiation:
     output:
         f"{RESULTS}/{{wheel}}/radiation.nc",
     params:
-        config_slice=cfg("radiation", "harmonics"),
+        config_slice=cfg("radiation", "harmonics", "frequency"),
     threads: 2
     log:
         "logs/radiation/{wheel}.log",
@@ -27,7 +27,9 @@ rule figure_radiation_efficiency:
         radiation=f"{RESULTS}/{{wheel}}/radiation.nc",
         code=code("plots_radiation"),
     output:
-        f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
+        report(f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
+               caption="../report/radiation_efficiency.rst", category="Radiation",
+               subcategory="{wheel}"),
     log:
         "logs/figure_radiation_efficiency/{wheel}.log",
     benchmark:

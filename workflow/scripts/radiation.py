@@ -2,8 +2,10 @@
 # ruff: noqa: E402, F821  (BLAS threads are fixed before numpy loads; snakemake is injected)
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one BLAS thread per worker process
-os.environ.setdefault("OMP_NUM_THREADS", "1")
+# The job's threads are used as worker processes (frequency chunks), each with one BLAS thread.
+# Snakemake exports OPENBLAS_NUM_THREADS = threads, so override it (setdefault would not).
+for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "GOTO_NUM_THREADS"):
+    os.environ[var] = "1"
 import time
 
 from rollnoise import datasets, radiation
@@ -15,8 +17,11 @@ rad = params["radiation"]
 mesh = datasets.read(sm.input.mesh)
 modes = datasets.read(sm.input.modes)
 lines = []
+# one-third-octave centres of the analysis range (10 Hz-10 kHz in the default study)
+centres = radiation.third_octave_centres(params["frequency"]["min_hz"],
+                                         params["frequency"]["max_hz"])
 ds = radiation.wheel_radiation(
-    mesh, modes, n_max=params["harmonics"]["max"],
+    mesh, modes, centres, n_max=params["harmonics"]["max"],
     rho0=rad.get("air_density", radiation.AIR_DENSITY),
     c0=rad.get("sound_speed", radiation.SOUND_SPEED),
     elements_per_wavelength=rad.get("elements_per_wavelength", 6),
