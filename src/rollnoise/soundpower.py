@@ -29,12 +29,16 @@ REFERENCE_POWER = 1e-12
 REFERENCE_MODEL = "eulerian"
 
 
+#: level reported for exactly zero power (e.g. a band no harmonic reaches): a finite sentinel
+LEVEL_FLOOR_DB = -300.0
+
+
 def level_db(power, reference: float = REFERENCE_POWER):
-    """10 log10(W / reference); zero power gives −inf only where it is exactly zero."""
+    """10 log10(W / reference), floored at LEVEL_FLOOR_DB (exactly zero power stays finite)."""
     if not isinstance(power, xr.DataArray):
         power = np.asarray(power, dtype=float)
-    with np.errstate(divide="ignore"):
-        return 10.0 * np.log10(power / reference)
+    floor = reference * 10.0 ** (LEVEL_FLOOR_DB / 10.0)
+    return 10.0 * np.log10(np.maximum(power, floor) / reference)
 
 
 def at_band_centres(data: xr.DataArray, centres) -> xr.DataArray:
@@ -160,6 +164,7 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
                                 {"units": "dB", "long_name": f"lwa minus that of "
                                  f"{REFERENCE_MODEL}"})
     ds.attrs.update(radiation_model=model_kind, air_density=rho0, sound_speed=c0,
+                    level_floor_db=LEVEL_FLOOR_DB,
                     overall="energetic sum of A-weighted bands with upper edge <= "
                             f"{frequency_params['max_hz']} Hz")
     if wheel is not None:
