@@ -85,6 +85,10 @@ def test_studies_recompute_only_what_variants_change(tiny_study):
     for rule in ("study_profile", "study_mesh", "study_matrices", "study_modes"):
         assert [(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule[rule]] == \
             [("web_thickness", "thin")], rule
+    if "study_response" in by_rule:   # the SWL stage: responses only where a variant changes
+        assert {(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule["study_response"]} \
+            == {("pad_stiffness", "soft"), ("pad_stiffness", "stiff"), ("web_thickness", "thin")}
+        assert {j.wildcards["variant"] for j in by_rule.get("study_mobility", [])} <= {"thin"}
     snakemake(repo, "-c2", "studies", "--configfile", TINY)
     for name in ("pad_stiffness", "web_thickness"):
         table = (repo / f"results/studies/{name}/comparison.csv").read_text().splitlines()
@@ -137,11 +141,17 @@ def test_study_rules_stop_if_a_stage_rule_changes_its_params(tmp_path):
 
     repo = copy_repo(tmp_path)
     smk = repo / "workflow/rules/mesh.smk"
-    text = smk.read_text()
+    text = text_before = smk.read_text()
     assert 'config_slice=cfg("mesh"),' in text
     smk.write_text(text.replace('config_slice=cfg("mesh"),',
-                                'config_slice=cfg("mesh", "material"),'))
+                                'config_slice=cfg("mesh"),\n        extra=1,'))
     proc = snakemake(repo, "-n", "--configfile", TINY, check=False)
     text = proc.stdout + proc.stderr
     assert proc.returncode != 0
-    assert "rule mesh params config_slice has keys ['material', 'mesh']" in text, text[-2000:]
+    assert "rule mesh params are ['config_slice', 'extra']" in text, text[-2000:]
+    # a cfg() with another config key is followed: a variant re-derives the same slice
+    smk.write_text(text_before.replace('config_slice=cfg("mesh"),',
+                                       'config_slice=cfg("mesh", "material"),'))
+    jobs = dry_run(repo, "results/studies/web_thickness/thin/straight_web/mesh.nc",
+                   "--configfile", TINY)
+    assert [j.rule for j in jobs if j.rule == "study_mesh"] == ["study_mesh"]
