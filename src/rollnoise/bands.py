@@ -121,3 +121,14 @@ def integrate_bands(density, frequency, lower, upper, axis: int = -1) -> np.ndar
     flat = density.reshape(-1, shape[-1])
     out = (weights @ flat.T).T
     return np.moveaxis(out.reshape(*shape[:-1], weights.shape[0]), -1, axis)
+
+
+def wavelength_band_coords(wl) -> dict:
+    """Coordinates (nominal, centre, lower, upper) of a wavelength-band table on dim
+    ``wavelength_band``, with units and long names (shared by roughness and contact filter)."""
+    names = {"nominal": ("wavelength_band", "nominal one-third-octave wavelength"),
+             "centre": ("wavelength_centre", "exact band-centre wavelength"),
+             "lower": ("wavelength_lower", "lower band-edge wavelength"),
+             "upper": ("wavelength_upper", "upper band-edge wavelength")}
+    return {name: ("wavelength_band", wl[key], {"units": "m", "long_name": long_name})
+            for key, (name, long_name) in names.items()}

@@ -259,16 +259,7 @@ def contact_filter(params: Mapping, material: Mapping, wavelength_range: Mapping
     analytic_band = band_filter(lambda k: analytic_filter(k, hertz.a), wl["lower"], wl["upper"],
                                 samples)
     chosen = dprs_band if filt["method"] == "dprs" else analytic_band
-    coords = {
-        "wavelength_band": ("wavelength_band", wl["nominal"],
-                            {"units": "m", "long_name": "nominal one-third-octave wavelength"}),
-        "wavelength_centre": ("wavelength_band", wl["centre"],
-                              {"units": "m", "long_name": "exact band-centre wavelength"}),
-        "wavelength_lower": ("wavelength_band", wl["lower"],
-                             {"units": "m", "long_name": "lower band-edge wavelength"}),
-        "wavelength_upper": ("wavelength_band", wl["upper"],
-                             {"units": "m", "long_name": "upper band-edge wavelength"}),
-    }
+    coords = bands.wavelength_band_coords(wl)
 
     def db(values):
         return 10 * np.log10(np.maximum(values, 1e-300))

@@ -220,16 +220,7 @@ def roughness_spectrum(params: Mapping, source: str = "config") -> xr.Dataset:
         components["wheel"] = _spectrum("file", params["wheel_file"], params, wl["centre"],
                                         source, "roughness.wheel_file")
     combined = energetic_sum(*components.values())
-    coords = {
-        "wavelength_band": ("wavelength_band", wl["nominal"],
-                            {"units": "m", "long_name": "nominal one-third-octave wavelength"}),
-        "wavelength_centre": ("wavelength_band", wl["centre"],
-                              {"units": "m", "long_name": "exact band-centre wavelength"}),
-        "wavelength_lower": ("wavelength_band", wl["lower"],
-                             {"units": "m", "long_name": "lower band-edge wavelength"}),
-        "wavelength_upper": ("wavelength_band", wl["upper"],
-                             {"units": "m", "long_name": "upper band-edge wavelength"}),
-    }
+    coords = bands.wavelength_band_coords(wl)
     data = {"level_db": ("wavelength_band", combined, {
         "units": "dB re 1 um", "long_name": "combined roughness level (energetic sum)"})}
     for name, level in components.items():
