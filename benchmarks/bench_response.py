@@ -33,7 +33,7 @@ def main():
     mob = mobility.wheel_mobility(modes, speed, damping=cfg["damping"],
                                   rigid_body={k: v for k, v in cfg["wheelset_rigid_body"].items()
                                               if k != "apply_to"})
-    trk = track.track_dataset(grid, cfg["track"], cfg["contact"], cfg["material"], [speed])
+    trk = track.track_dataset(grid, cfg["track"], cfg["contact"], cfg["material"])
     rough = roughness.roughness_spectrum(cfg["roughness"])
     density = roughness.frequency_density(grid, speed / 3.6, rough["wavelength_lower"].values,
                                           rough["wavelength_upper"].values,

@@ -26,12 +26,11 @@ def best_of(function, repeat=3):
 
 def main():
     f = bands.frequency_grid(**CONFIG["frequency"])
-    speeds = CONFIG["study"]["speeds_kmh"]
     rail = best_of(lambda: track.rail_mobility(f, CONFIG["track"]))
     both = best_of(lambda: track.track_dataset(f, CONFIG["track"], CONFIG["contact"],
-                                               CONFIG["material"], speeds))
+                                               CONFIG["material"]))
     print(f"rail mobilities (3 variables), {f.size} frequencies: {rail:.3f} s")
-    print(f"rail + contact mobilities ({len(speeds)} speeds), {f.size} frequencies: "
+    print(f"rail + contact mobilities, {f.size} frequencies: "
           f"{both:.3f} s (budget 1 s, ratio {both / 1.0:.2f})")
     wavelengths = {k: CONFIG["roughness"][k] for k in ("wavelength_min_m", "wavelength_max_m")}
     for correlation, length in (("fully_correlated", None), ("isotropic", 0.005)):

@@ -29,7 +29,7 @@ def test_lateral_contact_values():
     h = contact.wheel_rail_hertz(CONTACT, MATERIAL)
     k_t = contact.lateral_contact_stiffness(h, MATERIAL)
     assert abs(k_t / 0.93e9 - 1) < 0.01  # PHYSICS.md ≈ 0.93e9 N/m
-    ds = contact.contact_mobilities([100.0, 1000.0], [100.0, 200.0], CONTACT, MATERIAL)
+    ds = contact.contact_mobilities([100.0, 1000.0], CONTACT, MATERIAL)
     y = contact.contact_mobility_from_dataset(ds, 200.0)
     g = MATERIAL["youngs_modulus"] / (2 * (1 + MATERIAL["poisson_ratio"]))
     c_y = g * h.a * h.b * CONTACT["creep_coefficient_c22"] / (200 / 3.6)

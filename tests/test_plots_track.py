@@ -13,7 +13,7 @@ RANGE = {"wavelength_min_m": 1e-3, "wavelength_max_m": 1.0}
 
 def test_track_figures_draw(tmp_path):
     ds = track.track_dataset(np.linspace(10, 11, 11), CONFIG["track"], CONFIG["contact"],
-                             CONFIG["material"], [80.0, 160.0], np.geomspace(10, 1e4, 50))
+                             CONFIG["material"], np.geomspace(10, 1e4, 50))
     filt = contact.contact_filter(dict(CONFIG["contact"], filter=dict(
         CONFIG["contact"]["filter"], grid=101)), CONFIG["material"], RANGE)
     rough = roughness.roughness_spectrum(dict(CONFIG["roughness"], **RANGE))

@@ -87,21 +87,18 @@ def test_added_speed_schedules_only_that_speeds_wheel_jobs(repo):
     jobs = _speed_jobs(repo)
     rules = _rules(jobs)
     assert not rules & {"mesh", "matrices", "modes", "campbell", "radiation"}, rules
+    # track, contact filter and roughness do not depend on the speed list
+    assert not rules & {"track", "contact_filter", "roughness", "table_track"}, rules
     mobility = [j for j in jobs if j.rule == "mobility"]
     if "mobility" in _all_rules(repo):
         assert {j.wildcards["speed"] for j in mobility} == {"150"}, mobility
-    # the rest: that speed's response, aggregations over speeds (track's contact mobilities
-    # per speed, SWL, tables) and figures
+    # the rest: aggregations over speeds (SWL, tables) and figures
     others = [j for j in jobs if "speed" not in j.wildcards]
-    assert all(j.rule in {"track"} | SWL_AGGREGATES or _is_figure(j) or "/tables/" in j.output[0]
+    assert all(j.rule in SWL_AGGREGATES or _is_figure(j) or "/tables/" in j.output[0]
                or "wheel" in j.wildcards for j in others), others
     assert not any(j.rule in WHEEL_STAGES for j in others)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known: track.nc holds the creep mobility for every study speed (rule track params "
-    "speeds_kmh), so a new speed rewrites track.nc and every response reruns; fix: per-speed "
-    "creep in the response stage, track independent of the speed list"))
 def test_added_speed_schedules_only_that_speeds_response(repo):
     if "response" not in _all_rules(repo):
         pytest.fail("no response stage yet")   # counts as the expected failure until it lands

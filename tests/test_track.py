@@ -181,7 +181,7 @@ def test_track_dataset_writes_and_assembles_matrices(tmp_path):
 
     config = yaml.safe_load(open("config/config.yaml"))
     f = np.linspace(10.0, 20.0, 101)
-    ds = track.track_dataset(f, TRACK, config["contact"], config["material"], [80.0, 160.0],
+    ds = track.track_dataset(f, TRACK, config["contact"], config["material"],
                              plot_frequency=np.geomspace(10, 1e4, 7))
     back = datasets.read(datasets.write(ds, tmp_path / "track.nc", {"track": TRACK}))
     y_rail = track.rail_mobility_matrix(back)
@@ -189,7 +189,11 @@ def test_track_dataset_writes_and_assembles_matrices(tmp_path):
     np.testing.assert_array_equal(y_rail[:, 0, 0], track.rail_point_mobility(f, TRACK,
                                                                              "vertical"))
     y_c = contact.contact_mobility_from_dataset(back, 160.0)
-    assert np.all(y_c[:, 1, 1].real == float(back.creep_mobility.sel(speed_kmh=160.0)))
+    hertz = contact.wheel_rail_hertz(config["contact"], config["material"])
+    c_y = contact.creep_damping(hertz, config["material"],
+                                config["contact"]["creep_coefficient_c22"], 160.0 / 3.6)
+    np.testing.assert_allclose(y_c[:, 1, 1].real, 1.0 / c_y, rtol=1e-14)
+    assert "speed_kmh" not in back.dims            # track.nc does not depend on the speeds
     assert back.vertical_plot.sizes["frequency_plot"] == 7
 
 

@@ -280,21 +280,21 @@ def contact_filter(params: Mapping, material: Mapping, wavelength_range: Mapping
     })
 
 
-def contact_mobilities(frequency, speeds_kmh, params: Mapping, material: Mapping,
+def contact_mobilities(frequency, params: Mapping, material: Mapping,
                        source: str = "config") -> xr.Dataset:
     """Contact stiffnesses and mobilities (PHYSICS.md "Contact") as a Dataset.
 
-    The lateral contact mobility at speed V is ``contact_lateral(frequency) +
-    creep_mobility(speed_kmh)`` (spring iω/k_t in series with the creep damper 1/c_y), so the
-    speed dependence is stored as one number per speed rather than a (speed, frequency) array;
-    :func:`contact_mobility_from_dataset` assembles the 2×2 matrix.
+    The lateral contact mobility at speed V is ``contact_lateral(frequency) + V/(c_y V)``
+    (spring iω/k_t in series with the creep damper 1/c_y, :func:`creep_mobility`). The dataset
+    stores the speed-independent product c_y V = G a b C22 (``creep_damping_times_speed``), so it
+    does not depend on the study's speeds: adding a speed changes nothing upstream of that speed's
+    response. :func:`contact_mobility_from_dataset` assembles the 2×2 matrix at a speed.
     """
     check_contact(params, source)
     hertz = wheel_rail_hertz(params, material)
     k_v = hertz.stiffness
     k_t = lateral_contact_stiffness(hertz, material)
-    speeds_kmh = np.asarray(speeds_kmh, dtype=float)
-    c_y = creep_damping(hertz, material, params["creep_coefficient_c22"], speeds_kmh / 3.6)
+    c_y_speed = float(creep_damping(hertz, material, params["creep_coefficient_c22"], 1.0))
     omega = 2 * np.pi * np.asarray(frequency, dtype=float)
     mob = "m/(N s)"
     return xr.Dataset({
@@ -302,15 +302,14 @@ def contact_mobilities(frequency, speeds_kmh, params: Mapping, material: Mapping
             "units": mob, "long_name": "vertical contact mobility i omega/k_H"}),
         "contact_lateral": ("frequency", 1j * omega / k_t, {
             "units": mob, "long_name": "lateral contact spring mobility i omega/k_t "
-                                       "(add creep_mobility for the total)"}),
-        "creep_mobility": ("speed_kmh", 1.0 / c_y, {
-            "units": mob, "long_name": "lateral creep damper mobility 1/c_y"}),
+                                       "(add the creep mobility V/(c_y V) for the total)"}),
+        "creep_damping_times_speed": ((), c_y_speed, {
+            "units": "N", "long_name": "lateral creep damping coefficient times train speed, "
+                                       "c_y V = G a b C22 (creep mobility 1/c_y = V/(c_y V))"}),
         "contact_stiffness_vertical": ((), k_v, {"units": "N/m",
                                                  "long_name": "linearised Hertz stiffness"}),
         "contact_stiffness_lateral": ((), k_t, {"units": "N/m",
                                                 "long_name": "tangential contact stiffness"}),
-        "creep_damping": ("speed_kmh", c_y, {"units": "N s/m",
-                                             "long_name": "lateral creep damping coefficient"}),
         "semi_axis_rolling": ((), hertz.a, {"units": "m", "long_name": "Hertz semi-axis a"}),
         "semi_axis_lateral": ((), hertz.b, {"units": "m", "long_name": "Hertz semi-axis b"}),
         "approach": ((), hertz.approach, {"units": "m", "long_name": "Hertz approach"}),
@@ -319,13 +318,20 @@ def contact_mobilities(frequency, speeds_kmh, params: Mapping, material: Mapping
     }, coords={
         "frequency": ("frequency", np.asarray(frequency, dtype=float),
                       {"units": "Hz", "long_name": "frequency"}),
-        "speed_kmh": ("speed_kmh", speeds_kmh, {"units": "km/h", "long_name": "train speed"}),
     })
+
+
+def creep_mobility(ds: xr.Dataset, speed_kmh: float) -> float:
+    """Lateral creep damper mobility 1/c_y = V/(G a b C22) (m/(N s)) at train speed V (PHYSICS.md
+    "Contact"), from ``creep_damping_times_speed`` of :func:`contact_mobilities`."""
+    if not speed_kmh > 0:
+        raise ValueError(f"creep mobility: train speed must be > 0 km/h, got {speed_kmh}")
+    return float(speed_kmh) / 3.6 / float(ds["creep_damping_times_speed"])
 
 
 def contact_mobility_from_dataset(ds: xr.Dataset, speed_kmh: float) -> np.ndarray:
     """2×2 contact mobility (frequency, 2, 2) at one speed from :func:`contact_mobilities`."""
-    creep = float(ds["creep_mobility"].sel(speed_kmh=speed_kmh))
+    creep = creep_mobility(ds, speed_kmh)
     out = np.zeros((ds.sizes["frequency"], 2, 2), dtype=complex)
     out[:, 0, 0] = ds["contact_vertical"].values
     out[:, 1, 1] = ds["contact_lateral"].values + creep

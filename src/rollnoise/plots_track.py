@@ -10,11 +10,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from rollnoise.contact import CNOSSOS_A3_FILTER
+from rollnoise.contact import CNOSSOS_A3_FILTER, creep_mobility
 
 
-def plot_track_mobility(ds: xr.Dataset, speed_kmh: float | None = None) -> plt.Figure:
-    """Magnitude and phase of rail vertical, lateral, cross and contact mobilities."""
+def plot_track_mobility(ds: xr.Dataset, speed_kmh: float = 350.0) -> plt.Figure:
+    """Magnitude and phase of rail vertical, lateral, cross and contact mobilities (the lateral
+    contact mobility includes the creep damper at ``speed_kmh``)."""
     f = ds["frequency_plot"].values
     fig, (mag, phase) = plt.subplots(2, 1, figsize=(7, 7), sharex=True,
                                      gridspec_kw={"height_ratios": [2, 1]})
@@ -26,10 +27,7 @@ def plot_track_mobility(ds: xr.Dataset, speed_kmh: float | None = None) -> plt.F
         y = ds[name].values
         mag.loglog(f, np.abs(y), style, color=colour, label=label)
         phase.semilogx(f, np.angle(y, deg=True), style, color=colour)
-    if speed_kmh is None:
-        speed_kmh = float(ds["speed_kmh"].values[len(ds["speed_kmh"]) // 2])
-    lateral_contact = ds["contact_lateral_plot"].values + float(
-        ds["creep_mobility"].sel(speed_kmh=speed_kmh, method="nearest"))
+    lateral_contact = ds["contact_lateral_plot"].values + creep_mobility(ds, speed_kmh)
     mag.loglog(f, np.abs(lateral_contact), ":", color="C1",
                label=f"contact, lateral ({speed_kmh:g} km/h)")
     phase.semilogx(f, np.angle(lateral_contact, deg=True), ":", color="C1")

@@ -194,24 +194,24 @@ def track_parameter_table(params: Mapping):
 
 
 def track_dataset(frequency, params: Mapping, contact_params: Mapping, material: Mapping,
-                  speeds_kmh, plot_frequency=None, source: str = "config") -> xr.Dataset:
+                  plot_frequency=None, source: str = "config") -> xr.Dataset:
     """``track.nc``: rail and contact mobilities on the analysis grid and on a plot grid.
 
     Variables on ``frequency``: rail ``vertical``, ``lateral``, ``cross`` and contact
-    ``contact_vertical``, ``contact_lateral`` (spring part); ``creep_mobility`` (speed_kmh)
-    completes the lateral contact mobility
-    (:func:`rollnoise.contact.contact_mobility_from_dataset`).
+    ``contact_vertical``, ``contact_lateral`` (spring part); the scalar
+    ``creep_damping_times_speed`` completes the lateral contact mobility at any speed
+    (:func:`rollnoise.contact.contact_mobility_from_dataset`). Nothing depends on train speed.
     The same mobilities on ``frequency_plot`` (log-spaced) carry the suffix ``_plot``.
     """
     from rollnoise import contact
 
     rail = rail_mobility(frequency, params, source)
-    cont = contact.contact_mobilities(frequency, speeds_kmh, contact_params, material, source)
+    cont = contact.contact_mobilities(frequency, contact_params, material, source)
     ds = xr.merge([rail, cont], combine_attrs="drop_conflicts")
     if plot_frequency is not None:
         plot = xr.merge([rail_mobility(plot_frequency, params, source),
-                         contact.contact_mobilities(plot_frequency, speeds_kmh, contact_params,
-                                                    material, source)[
+                         contact.contact_mobilities(plot_frequency, contact_params, material,
+                                                    source)[
                              ["contact_vertical", "contact_lateral"]]])
         plot = plot.rename({"frequency": "frequency_plot"})
         for name in ("vertical", "lateral", "cross", "contact_vertical", "contact_lateral"):

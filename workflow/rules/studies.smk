@@ -71,7 +71,7 @@ STUDY_STAGES = {
     "mesh": (_slice_keys("mesh", ["mesh"]), ["profile"]),
     "matrices": (_slice_keys("matrices", ["material"]), ["mesh"]),
     "modes": (_slice_keys("modes", ["harmonics", "modes"]), ["mesh", "matrices"]),
-    "track": (["track", "contact", "material", "frequency", "study.speeds_kmh"], []),
+    "track": (["track", "contact", "material", "frequency"], []),
     "mobility": (["study.models", "damping", "wheelset_rigid_body"], ["modes"]),
     "radiation": (_slice_keys("radiation", ["radiation", "harmonics"]), ["mesh", "modes"]),
     "roughness": (_slice_keys("roughness", ["roughness"]), []),
@@ -217,8 +217,7 @@ if _has_rule("modes"):
             _study_log("modes"),
 
 
-_check_params("track", {"config_slice": ["track", "contact", "material", "frequency"],
-                        "speeds_kmh": None})
+_check_params("track", {"config_slice": ["track", "contact", "material", "frequency"]})
 
 
 use rule track as study_track with:
@@ -226,8 +225,6 @@ use rule track as study_track with:
         code=rules.track.input.code,
     params:
         config_slice=lambda w: variant_cfg(w, "track", "contact", "material", "frequency"),
-        speeds_kmh=lambda w: rollnoise_studies.variant_config(
-            config, STUDIES[w.study].variants[w.variant])["study"]["speeds_kmh"],
     output:
         f"{RESULTS}/studies/{{study}}/{{variant}}/track.nc",
     log:

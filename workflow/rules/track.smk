@@ -13,7 +13,6 @@ rule track:
         code=code("track", "contact", "bands", "config"),
     params:
         config_slice=cfg("track", "contact", "material", "frequency"),
-        speeds_kmh=config["study"]["speeds_kmh"],
     output:
         f"{RESULTS}/track.nc",
     log:

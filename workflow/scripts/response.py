@@ -21,9 +21,6 @@ grid = bands.frequency_grid(**{k: params["frequency"][k] for k in ("min_hz", "ma
 if trk.sizes["frequency"] != grid.size or not np.allclose(trk["frequency"].values, grid):
     raise ValueError(f"{sm.input.track}: frequency grid differs from config 'frequency'; "
                      "rerun the track rule")
-if speed not in trk["speed_kmh"].values:
-    raise ValueError(f"{sm.input.track}: no creep mobility at {speed:g} km/h (config "
-                     "study.speeds_kmh); rerun the track rule")
 density = interaction.roughness_density(grid, speed, datasets.read(sm.input.roughness),
                                         datasets.read(sm.input.contact_filter))
 ds = interaction.response_bands(

@@ -14,11 +14,10 @@ c = sm.params.config_slice
 freq = c["frequency"]
 f = frequency_grid(freq["min_hz"], freq["max_hz"], freq["step_hz"])
 plot_f = np.geomspace(freq["min_hz"], freq["max_hz"], 800)
-ds = track_dataset(f, c["track"], c["contact"], c["material"], sm.params.speeds_kmh, plot_f)
-slice_ = {**c, "speeds_kmh": list(sm.params.speeds_kmh)}
-datasets.write(ds, sm.output[0], slice_, [])
+ds = track_dataset(f, c["track"], c["contact"], c["material"], plot_f)
+datasets.write(ds, sm.output[0], c, [])
 with open(sm.log[0], "w") as log:
-    log.write(f"{f.size} frequencies, {len(sm.params.speeds_kmh)} speeds; Hertz a = "
+    log.write(f"{f.size} frequencies; Hertz a = "
               f"{float(ds.semi_axis_rolling) * 1e3:.4f} mm, b = "
               f"{float(ds.semi_axis_lateral) * 1e3:.4f} mm, delta = "
               f"{float(ds.approach) * 1e6:.3f} um, k_H = "
