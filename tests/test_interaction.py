@@ -102,3 +102,18 @@ def test_gram_factor_reproduces_gram():
     lf = ia.gram_factor(gram)
     assert lf.shape == (6, 3)
     np.testing.assert_allclose(lf @ lf.T, gram, atol=1e-12 * np.abs(gram).max())
+
+
+def test_joint_gram_factor_reproduces_both_grams():
+    """One factor F and weights D with F diag(D_c) Fᵀ = Γ_c for both (rank-deficient) Grams."""
+    a, b = RNG.normal(size=(7, 3)), RNG.normal(size=(7, 2))
+    grams = [a @ a.T, b @ b.T]                         # rank 3 and 2; the sum has rank 5
+    factor, weights = ia.joint_gram_factor(*grams)
+    assert factor.shape == (7, 5) and weights.shape == (5, 2)
+    for c, gram in enumerate(grams):
+        np.testing.assert_allclose(factor @ np.diag(weights[:, c]) @ factor.T, gram,
+                                   atol=1e-12 * np.abs(gram).max())
+    q = RNG.normal(size=7) + 1j * RNG.normal(size=7)
+    for c, gram in enumerate(grams):                   # the quadratic forms the kernel uses
+        assert abs(weights[:, c] @ np.abs(factor.T @ q) ** 2 - (q.conj() @ gram @ q).real) \
+            < 1e-12 * np.abs(q.conj() @ gram @ q)

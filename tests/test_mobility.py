@@ -261,3 +261,33 @@ def test_residues_do_not_depend_on_eigenvector_phases(ring, monkeypatch):
         scale = np.abs(ref[name].values).max()
         np.testing.assert_allclose(other[name].values, ref[name].values, rtol=0,
                                    atol=1e-10 * scale, err_msg=name)
+
+
+def test_only_modes_below_fmax_enter_the_models(ring):
+    """Modes flagged above fmax (the fillers that keep modes.nc rectangular) are not part of
+    the model: the pole–residue mobility equals the direct eq. (27) solve on the kept modes
+    (independent reference on the Dataset with those modes removed), their residues are zero
+    and each n has 2 x (kept modes) poles."""
+    flagged = ring.copy(deep=True)
+    below = np.ones((ring.sizes["n"], ring.sizes["mode"]), np.int8)
+    below[2:, 2] = 0                                   # n >= 2: the third mode lies above fmax
+    flagged["below_fmax"] = (("n", "mode"), below)
+    speed = 250.0
+    mob = mb.wheel_mobility(flagged, speed, damping=DAMPING)
+    counts = mob["pole_count"].sel(model="eulerian").values
+    expected = [2 * int(below[abs(n)].sum()) for n in mob["n"].values]
+    assert counts.tolist() == expected
+    for j, n in enumerate(mob["n"].values):
+        k = counts[j]
+        assert np.all(mob["modal_residue"].isel(n=j, pole=slice(k, None)).values == 0)
+        if abs(n) >= 2:                                # no residue on the dropped mode
+            assert np.all(mob["modal_residue"].isel(n=j).sel(mode=2).values == 0)
+    y = mb.sample(mob, FREQ, rigid_body=False)
+    # reference: harmonics 0, ±1 with all three modes plus ±2.. with modes 0, 1 only
+    low = ring.sel(n=[0, 1])
+    high = ring.isel(mode=[0, 1], mode2=[0, 1])
+    for model in mb.MODELS:
+        ref = _direct(low, speed, model, FREQ) + _direct(high, speed, model, FREQ) \
+            - _direct(high.sel(n=[0, 1]), speed, model, FREQ)
+        err = np.abs(y.sel(model=model).values - ref) / np.abs(ref).max()
+        assert err.max() < 1e-8, (model, err.max())

@@ -66,18 +66,20 @@ def _bands_covering(freq, edges):
                                                                   * edges[1:])}
 
 
-def _narrowband_reference(modes, mob, speed, model, freq, y_r, y_c, density):
+def _narrowband_reference(modes, mob, speed, model, freq, y_r, y_c, density, modes_of=None):
     """Σ_f Δf × (eqs. 32-35 density) from direct eq. 27 solves, per (n, component), and the
-    contact forces from an independent 2x2 solve."""
+    contact forces from an independent 2x2 solve. ``modes_of(|n|)``: the modes of that n
+    (default: all of ``modes``)."""
     step = freq[1] - freq[0]
     y_w = mb.sample(mob.sel(model=[model]), freq).values[0]
     rhs = np.stack([2j * np.pi * freq, 0 * freq], axis=-1)
     f = np.linalg.solve(y_w + y_r + y_c, rhs[..., None])[..., 0]
     total = np.zeros((N_MAX + 1, 2))
     for na in range(N_MAX + 1):
-        vel = {s: _direct_modal_velocity(modes, speed, model, s * na, freq, -f)
+        m_n = modes if modes_of is None else modes_of(na)
+        vel = {s: _direct_modal_velocity(m_n, speed, model, s * na, freq, -f)
                for s in ((1, -1) if na else (1,))}
-        grams = [modes[f"surface_gram_{c}"].sel(n=na).values for c in ("radial", "axial")]
+        grams = [m_n[f"surface_gram_{c}"].sel(n=na).values for c in ("radial", "axial")]
         for c, gram in enumerate(grams):
             def quad(v, gram=gram):
                 return np.einsum("fi,ij,fj->f", v.conj(), gram, v).real
@@ -105,6 +107,28 @@ def test_band_sum_equals_narrowband_integral(ring, model):
     np.testing.assert_allclose(got, ref, rtol=1e-10)
     np.testing.assert_allclose(res["contact_force"].sel(model=model).sum("band").values,
                                ref_force, rtol=1e-10)
+
+
+def test_modes_above_fmax_leave_the_response(ring):
+    """With the third mode of n >= 2 flagged above fmax, the band sums equal the narrowband
+    reference built on the Dataset without that mode (mobility and surface Grams truncated
+    alike)."""
+    flagged = ring.copy(deep=True)
+    below = np.ones((ring.sizes["n"], ring.sizes["mode"]), np.int8)
+    below[2:, 2] = 0
+    flagged["below_fmax"] = (("n", "mode"), below)
+    reduced = ring.isel(mode=[0, 1], mode2=[0, 1])
+    speed, model = 200.0, "eulerian"
+    freq = FREQ[:2000]
+    y_r, y_c = _track(freq.size)
+    density = RNG.uniform(0.5, 2.0, freq.size) * 1e-12
+    mob = mb.wheel_mobility(flagged, speed, models=[model], damping=DAMPING)
+    band_set = _bands_covering(freq, [0.0, 95.3, 777.7, 1500.0])
+    res = ia.response_bands(mob, flagged, freq, y_r, y_c, density, band_set=band_set)
+    ref, _ = _narrowband_reference(flagged, mob, speed, model, freq, y_r, y_c, density,
+                                   modes_of=lambda na: flagged if na < 2 else reduced)
+    got = res["mean_square_velocity"].sel(model=model).sum("band").values
+    np.testing.assert_allclose(got, ref, rtol=1e-10)
 
 
 def _radiation(n_max, centres, sigma_r=None, sigma_z=None):

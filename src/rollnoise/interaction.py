@@ -39,11 +39,13 @@ are both relative to the same real normal shapes ψ (tilde form: ũ_r, ũ_z are 
 the coherent sum is a sum of modal amplitudes. Point values use the physical shape φ_p
 (modes.point_shape, conj for −n) instead of Γ: G_r |φ_pᵀ q̇|².
 
-Kernel. Per model, harmonic and frequency chunk: P = 1/(iω − λ_k) (freq × pole), scaled by the
-modal force l_k·f_c (an element-wise product), times the residues projected once through a
-factor of every quadratic form (Γ = L Lᵀ by a symmetric eigen-decomposition, and the two point
-shapes): Q = (P ∘ (F lᵀ)) @ (r Φ), one matrix product per (n, chunk); the mean squares are
-|Q|² summed over the factor's columns, integrated into bands by the sparse energy-conserving
+Kernel. Per model group (models with identical poles and residues share it) and frequency
+chunk, batched over all signed harmonics: the Cauchy matrix P = 1/(iω − λ_k) of every distinct
+pole (each n with its own poles: the modes below fmax) gives the wheel mobility and eq. (30);
+the modal weights c = P ∘ (F lᵀ) times the residues projected once through the joint factor of
+the two surface Gram matrices and the two point shapes (:func:`joint_gram_factor`: one
+projection serves the radial and the axial quadratic form) give Q = c @ (r Φ) per harmonic; the
+mean squares are weighted sums of |Q|², integrated into bands by the sparse energy-conserving
 weights of :mod:`rollnoise.bands`. With ``keep_modal`` the band cross-spectral matrices of q̇
 (for the modal radiation resistance) are accumulated as well.
 """
@@ -108,22 +110,48 @@ def gram_factor(gram: np.ndarray, rtol: float = 1e-13) -> np.ndarray:
     return vectors[:, keep] * np.sqrt(values[keep])
 
 
+def joint_gram_factor(gram_radial: np.ndarray, gram_axial: np.ndarray,
+                      rtol: float = 1e-13) -> tuple[np.ndarray, np.ndarray]:
+    """One factor for both surface Gram matrices: F (mode, rank) and weights D (rank, 2) with
+    F diag(D[:, c]) Fᵀ = Γ_c (c = radial, axial).
+
+    Simultaneous diagonalisation: Γ_s = Γ_r + Γ_a = L Lᵀ (eigen-decomposition, eigenvalues
+    below rtol·max dropped); M_c = L⁺ Γ_c L⁺ᵀ satisfy M_r + M_a = I on the range of Γ_s, so the
+    eigenvectors Z of M_r diagonalise both, and F = L Z. Both quadratic forms q̇ᴴΓ_c q̇ then
+    follow from the one projection y = Fᵀ q̇ as Σ_i D_ic |y_i|²: rank(Γ_s) ≤ m columns instead
+    of rank Γ_r + rank Γ_a (halves the response kernel's product on the wheelset).
+    """
+    grams = [0.5 * (np.asarray(g) + np.asarray(g).T).real for g in (gram_radial, gram_axial)]
+    values, vectors = np.linalg.eigh(grams[0] + grams[1])
+    keep = values > rtol * max(values.max(initial=0.0), 0.0)
+    if not keep.any():
+        return np.zeros((values.size, 1)), np.zeros((1, 2))
+    pinv = vectors[:, keep].T / np.sqrt(values[keep])[:, None]          # L⁺ (rank, mode)
+    m_radial = pinv @ grams[0] @ pinv.T
+    _, z = np.linalg.eigh(0.5 * (m_radial + m_radial.T))
+    factor = (vectors[:, keep] * np.sqrt(values[keep])) @ z
+    weights = np.stack([np.einsum("ij,ik,kj->j", z, pinv @ g @ pinv.T, z) for g in grams],
+                       axis=1)
+    return factor, np.clip(weights, 0.0, None)
+
+
 @dataclass(frozen=True)
 class WheelOutputs:
     """Quadratic forms evaluated on the wheel for each n ≥ 0 (from modes.nc).
 
-    ``factors[c][n]`` (mode, rank): Gram factors of component c (radial: tread, axial: web +
-    rim faces); ``points[n]`` (mode, point): the physical shape of each point's component
-    (+n; −n uses its conjugate).
+    ``surfaces[n]``: (factor (mode, rank), weights (rank, 2)) of :func:`joint_gram_factor`
+    for the radial (tread) and axial (web + rim faces) Gram matrices; ``points[n]`` (mode,
+    point): the physical shape of each point's component (+n; −n uses its conjugate).
     """
 
     n: np.ndarray
-    factors: dict
+    surfaces: dict
     points: dict
     areas: dict
 
 
-def wheel_outputs(modes: xr.Dataset) -> WheelOutputs:
+def wheel_outputs(modes: xr.Dataset, active: Mapping[int, np.ndarray] | None = None
+                  ) -> WheelOutputs:
     """Gram factors and point shapes of modes.nc (docs/architecture.md, modes contract)."""
     missing = [v for v in ("surface_gram_radial", "surface_gram_axial", "point_shape")
                if v not in modes]
@@ -131,15 +159,21 @@ def wheel_outputs(modes: xr.Dataset) -> WheelOutputs:
         raise ValueError(f"modes: missing {', '.join(missing)}; rebuild modes.nc with "
                          "rollnoise.modes (modes contract in docs/architecture.md)")
     n_values = modes["n"].values.astype(int)
-    factors = {c: {int(n): gram_factor(modes[f"surface_gram_{c}"].sel(n=n).values)
-                   for n in n_values} for c in COMPONENTS}
+    surfaces = {}
+    for n in n_values:
+        grams = [modes[f"surface_gram_{c}"].sel(n=n).values for c in COMPONENTS]
+        if active is not None:         # modes outside the mobility model: rows of zeros
+            keep = np.zeros(len(grams[0]), bool)
+            keep[active[int(n)]] = True
+            grams = [np.where(keep[:, None] & keep[None, :], g, 0.0) for g in grams]
+        surfaces[int(n)] = joint_gram_factor(*grams)
     ps = modes["point_shape"]
     points = {}
     for n in n_values:
         cols = [ps.sel(n=n, point=p, component=POINT_COMPONENT[p]).values for p in POINTS]
         points[int(n)] = np.stack(cols, axis=-1).astype(complex)
     areas = {c: float(modes.attrs.get(f"S_{c}", np.nan)) for c in COMPONENTS}
-    return WheelOutputs(n=n_values, factors=factors, points=points, areas=areas)
+    return WheelOutputs(n=n_values, surfaces=surfaces, points=points, areas=areas)
 
 
 def roughness_density(frequency, speed_kmh: float, rough: xr.Dataset,
@@ -218,10 +252,146 @@ def _model_groups(mob: xr.Dataset, models: Sequence[str]) -> list[list[str]]:
     return groups
 
 
+def _projections(out: WheelOutputs, n_abs) -> tuple[dict, dict]:
+    """Per |n| the projection (mode, column) onto [joint surface factor | point shapes] and the
+    surface weights (column, 2) of :func:`joint_gram_factor`."""
+    projection = {n: np.concatenate([out.surfaces[n][0], out.points[n]], axis=1).astype(complex)
+                  for n in n_abs}
+    return projection, {n: out.surfaces[n][1] for n in n_abs}
+
+
+@dataclass(frozen=True)
+class GroupKernel:
+    """One model group's pole–residue terms laid out for evaluation batched over harmonics.
+
+    Poles of every signed n side by side on one axis, each n with its own count (the modes
+    below fmax, ``mobility.pole_count``): ``poles`` (pole,) the distinct pole sets (±n of the
+    non-rotating wheel share one) and ``contact`` (pole, 4) their summed contact residues. The
+    *terms* are the distinct modal responses of the signed harmonics, their poles at
+    ``term_slices`` of ``left`` (2, term pole) (force residues) and ``term_poles`` (term pole,)
+    the index of each into ``poles`` (None: the identity); per term ``proj_res[t]`` (pole,
+    column) = r Φ, ``right[t]`` (pole, mode) or None, ``surface_weights[t]`` (column, 2) of
+    the joint Gram factor. ``term_of`` (signed n,) maps harmonics to terms; ``incoherent`` /
+    ``coherent`` (|n|, term) sum the terms' powers per |n| for eq. (33) / eq. (35) (same-term
+    pairs), ``coherent_pairs`` [(|n| index, term, term)] the eq. (35) pairs of different terms.
+    """
+
+    poles: np.ndarray
+    contact: np.ndarray
+    left: np.ndarray
+    term_slices: list
+    term_poles: np.ndarray | None
+    proj_res: list
+    right: list | None
+    surface_weights: list
+    term_of: np.ndarray
+    incoherent: np.ndarray
+    coherent: np.ndarray
+    coherent_pairs: list
+
+
+def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surface_weights,
+                  keep_modal: bool) -> GroupKernel:
+    sel = mob.sel(model=model).sel(n=signed)
+    count = (sel["pole_count"].values if "pole_count" in sel
+             else np.full(len(signed), mob.sizes["pole"]))
+    active = [slice(0, int(c)) for c in count]
+    poles = [sel["poles"].values[k, a] for k, a in enumerate(active)]
+    right = [sel["modal_residue"].values[k, a] for k, a in enumerate(active)]
+    left = [sel["force_residue"].values[k, a] for k, a in enumerate(active)]
+    contact = [sel["contact_residue"].values[k, a].reshape(-1, 4) for k, a in enumerate(active)]
+    blocks, block_contact, block_of = [], [], []          # distinct pole sets
+    for k in range(len(signed)):
+        b = next((b for b, p in enumerate(blocks) if np.array_equal(p, poles[k])), None)
+        if b is None:
+            blocks.append(poles[k])
+            block_contact.append(contact[k].copy())
+            b = len(blocks) - 1
+        else:
+            block_contact[b] += contact[k]
+        block_of.append(b)
+    terms, term_of = [], []                                # distinct modal responses
+    for k, n in enumerate(signed):
+        proj = projection[abs(n)]
+        if n < 0:                                     # point shapes of −n: conjugate
+            proj = np.concatenate([proj[:, :-2], np.conj(proj[:, -2:])], axis=1)
+        term = (block_of[k], left[k].T, right[k] @ proj, right[k] if keep_modal else None)
+        t = next((t for t, other in enumerate(terms) if other[0] == term[0] and all(
+            np.array_equal(a, b) for a, b in zip(other[1:3], term[1:3], strict=True))), None)
+        if t is None:
+            terms.append(term)
+            t = len(terms) - 1
+        term_of.append(t)
+    starts = np.cumsum([0] + [len(p) for p in blocks])
+    term_poles = np.concatenate([np.arange(starts[t[0]], starts[t[0] + 1]) for t in terms])
+    sizes = np.cumsum([0] + [t[1].shape[1] for t in terms])
+    nn, nt = len(n_abs), len(terms)
+    incoherent, coherent, pairs = np.zeros((nn, nt)), np.zeros((nn, nt)), []
+    for j, na in enumerate(n_abs):
+        members = [term_of[k] for k, n in enumerate(signed) if abs(n) == na]
+        for t in members:
+            incoherent[j, t] += 1.0
+        if len(members) == 2 and members[0] != members[1]:
+            pairs.append((j, members[0], members[1]))
+        elif len(members) == 2:
+            coherent[j, members[0]] = 2.0             # |q + q|²/2 = 2|q|²
+        else:
+            coherent[j, members[0]] = 1.0
+    return GroupKernel(
+        poles=np.concatenate(blocks), contact=np.concatenate(block_contact),
+        left=np.concatenate([t[1] for t in terms], axis=1),
+        term_slices=[slice(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True)],
+        term_poles=None if np.array_equal(term_poles, np.arange(starts[-1])) else term_poles,
+        proj_res=[t[2] for t in terms], right=[t[3] for t in terms] if keep_modal else None,
+        surface_weights=[surface_weights[abs(signed[term_of.index(t)])] for t in range(nt)],
+        term_of=np.array(term_of), incoherent=incoherent, coherent=coherent,
+        coherent_pairs=pairs)
+
+
+def _column_power(q: np.ndarray, surface_weights: np.ndarray) -> np.ndarray:
+    """Mean-square densities (…, freq, 4) = (radial, axial, contact, web_centre) of projected
+    modal velocities q (…, freq, column): Σ_i D_ic |y_i|² over the surface columns, |.|² of
+    the two point columns."""
+    square = np.square(q.real)
+    square += np.square(q.imag)
+    width = surface_weights.shape[-2]
+    return np.concatenate([np.matmul(square[..., :width], surface_weights),
+                           square[..., width:]], axis=-1)
+
+
+def _harmonic_power(kern: GroupKernel, q, power, coherent: bool) -> np.ndarray:
+    """Mean-square densities per |n| (|n|, freq, 4): eq. (33) sums the ±n powers, eq. (35)
+    the power of (q̇₊ₙ + q̇₋ₙ)/√2."""
+    per_n = np.tensordot(kern.coherent if coherent else kern.incoherent, power, axes=1)
+    if coherent:
+        for j, a, b in kern.coherent_pairs:
+            per_n[j] += _column_power((q[a] + q[b]) / np.sqrt(2), kern.surface_weights[a])
+    return per_n
+
+
+def _accumulate_modal(target, kern: GroupKernel, h, signed, n_abs, g, f, lower, upper,
+                      offsets, coherent: bool):
+    """Band cross-spectral matrices of the modal velocities (|n|, band, mode, mode) of one
+    model (eqs. 33/35 combinations, frame shift as in the mean squares)."""
+    w0 = _weights(f, lower, upper)
+    for j, na in enumerate(n_abs):
+        pair = [k for k, n in enumerate(signed) if abs(n) == na]
+        hs = [h[kern.term_of[k]] for k in pair]
+        if coherent and len(pair) == 2:
+            hs, pair = [(hs[0] + hs[1]) / np.sqrt(2)], pair[:1]
+        for hk, k in zip(hs, pair, strict=True):
+            w = w0
+            if offsets[k] != 0.0:
+                scale = (2 * np.pi * f + offsets[k]) / (2 * np.pi * f)
+                hk = hk * scale[:, None]
+                w = _weights(f, lower, upper, offsets[k] / (2 * np.pi))
+            _accumulate_cross(target[j], hk, g, w)
+
+
 def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contact,
                    density=None, models: Sequence[str] | None = None, chunk: int = 10000,
                    keep_modal: bool = False, band_set: Mapping | None = None,
-                   rail_cross_sign: float = 1.0, max_elements: int = 500_000) -> xr.Dataset:
+                   rail_cross_sign: float = 1.0, max_elements: int = 131_072) -> xr.Dataset:
     """Band-integrated contact forces and wheel mean-square velocities of every model.
 
     ``frequency``: the uniform analysis grid (Hz); ``y_rail``, ``y_contact``: (freq, 2, 2) on
@@ -247,10 +417,12 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     band_set = dict(band_set) if band_set is not None else analysis_bands(frequency)
     lower, upper = band_set["lower"], band_set["upper"]
     nb = lower.size
-    out = wheel_outputs(modes)
     signed = [int(v) for v in mob["n"].values]
+    active = ({abs(n): mobility.active_modes(modes, n) for n in signed}
+              if "pole_count" in mob else None)
+    out = wheel_outputs(modes, active)
     n_abs = sorted({abs(n) for n in signed})
-    missing = [n for n in n_abs if n not in out.factors["radial"]]
+    missing = [n for n in n_abs if n not in out.surfaces]
     if missing:
         raise ValueError(f"modes.nc lacks harmonics {missing} of the mobility dataset")
     y_rail = rail_in_wheel_axes(y_rail, rail_cross_sign)
@@ -261,95 +433,63 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     force = np.zeros((nm, nb, 2))
     force_transfer = np.zeros((nm, nb, 2))
     modal = np.zeros((nm, nn, nb, nmode, nmode), complex) if keep_modal else None
-    npole = mob.sizes["pole"]
-    chunk = int(max(256, min(chunk, max_elements // (len(signed) * npole))))
-
-    # per |n|: projection onto [L_radial, L_axial, point shapes]; a selector summing |.|² of the
-    # real-viewed columns into (radial, axial, contact, web_centre)
-    projections, selectors = {}, {}
-    for n in n_abs:
-        parts = [out.factors["radial"][n], out.factors["axial"][n], out.points[n]]
-        projections[n] = np.concatenate(parts, axis=1)
-        owner = np.concatenate([np.full(parts[0].shape[1], 0), np.full(parts[1].shape[1], 1),
-                                [2, 3]])
-        sel = np.zeros((2 * owner.size, 4))
-        sel[np.arange(2 * owner.size), np.repeat(owner, 2)] = 1.0
-        selectors[n] = sel
+    projection, surface_weights = _projections(out, n_abs)
+    inv_mass = mob["rigid_body_inverse_mass"].values.reshape(4)
     index = {m: i for i, m in enumerate(models)}
     for group in _model_groups(mob, models):
-        lead = group[0]
-        sel_m = mob.sel(model=lead)
-        # distinct poles only (±n of the non-rotating wheel share theirs): P = 1/(iω − λ_u)
-        flat_poles, pole_index = np.unique(sel_m["poles"].values.reshape(-1),
-                                           return_inverse=True)
-        flat_contact = np.zeros((flat_poles.size, 4), complex)
-        np.add.at(flat_contact, pole_index, sel_m["contact_residue"].values.reshape(-1, 4))
-        pole_index = pole_index.reshape(len(signed), npole)
-        inv_mass = mob["rigid_body_inverse_mass"].values.reshape(4)
-        terms, same_as = {}, {}
-        for k, n in enumerate(signed):
-            poles, right, left, _ = _harmonic_terms(mob, lead, n)
-            proj = projections[abs(n)]
-            if n < 0:                                  # point shapes of −n: conjugate
-                proj = np.concatenate([proj[:, :-2], np.conj(proj[:, -2:])], axis=1)
-            terms[n] = (right @ proj, left, right, pole_index[k])
-            if n < 0 and -n in terms and all(np.array_equal(a, b) for a, b in
-                                             zip(terms[n], terms[-n], strict=True)):
-                same_as[n] = -n                        # identical kernel: reuse q of +n
-        offsets = {m: {n: float(mob["velocity_frequency_offset"].sel(model=m, n=n))
-                       for n in signed} for m in group}
-        for start in range(0, nf, chunk):
-            sl = slice(start, min(start + chunk, nf))
+        kern = _group_kernel(mob, group[0], signed, n_abs, projection, surface_weights,
+                             keep_modal)
+        offsets = {m: mob["velocity_frequency_offset"].sel(model=m).sel(n=signed).values
+                   for m in group}
+        # shifted band weights (rotating-frame models) once per signed n over the whole grid
+        shifted = {m: [_weights(frequency, lower, upper, o / (2 * np.pi)).tocsc()
+                       for o in offsets[m]] for m in group if np.any(offsets[m] != 0)}
+        rows = int(max(64, min(chunk, max_elements // kern.left.shape[1])))
+        for start in range(0, nf, rows):
+            sl = slice(start, min(start + rows, nf))
             f = frequency[sl]
             iw = 2j * np.pi * f
             g = density[sl]
-            kernel = np.subtract(iw[:, None], flat_poles[None, :])          # P = 1/(iω − λ)
-            np.reciprocal(kernel, out=kernel)
-            y_w = (kernel @ flat_contact) * iw[:, None] + inv_mass[None, :] / iw[:, None]
-            fc = contact_forces(f, y_w.reshape(-1, 2, 2), y_rail[sl], y_contact[sl])
             w0 = _weights(f, lower, upper)
+            # P = 1/(iω − λ) of the distinct poles (freq, pole)
+            kernel = np.subtract(iw[:, None], kern.poles[None, :])
+            np.reciprocal(kernel, out=kernel)
+            y_w = (kernel @ kern.contact) * iw[:, None] + inv_mass[None, :] / iw[:, None]
+            fc = contact_forces(f, y_w.reshape(-1, 2, 2), y_rail[sl], y_contact[sl])
+            f2 = np.abs(fc) ** 2
+            f2 = w0 @ np.concatenate([f2 * g[:, None], f2], axis=1)        # (band, 4)
+            # modal weights c = P ∘ (l·(−f_c) iω) (sign irrelevant), then q̇ = c @ (r Φ) per term
+            c = (fc * iw[:, None]) @ kern.left                              # (freq, term pole)
+            c *= kernel if kern.term_poles is None else kernel[:, kern.term_poles]
+            q = [c[:, part] @ kern.proj_res[t] for t, part in enumerate(kern.term_slices)]
+            power = np.stack([_column_power(qt, w) for qt, w in
+                              zip(q, kern.surface_weights, strict=True)])   # (term, freq, 4)
+            h = ([c[:, part] @ kern.right[t] for t, part in enumerate(kern.term_slices)]
+                 if keep_modal else None)                                   # (freq, mode) each
             for m in group:
-                force_transfer[index[m]] += w0 @ (np.abs(fc) ** 2)
-                force[index[m]] += w0 @ (np.abs(fc) ** 2 * g[:, None])
-            for j, na in enumerate(n_abs):
-                pair = [s * na for s in ((1, -1) if na else (1,)) if s * na in terms]
-                q_list, h_list = [], []
-                for n in pair:
-                    if n in same_as:
-                        q_list.append(q_list[0])
-                        h_list += h_list[:1]
-                        continue
-                    proj_res, left, right, cols = terms[n]
-                    # modal force l_k·(−f_c) (sign irrelevant), velocity factor iω (inertial)
-                    c = kernel[:, cols] * ((fc * iw[:, None]) @ left.T)
-                    q_list.append(c @ proj_res)                                 # (F, cols)
-                    if keep_modal:
-                        h_list.append(c @ right)                                # (F, mode)
-                for m in group:
-                    i = index[m]
-                    if m in COHERENT_MODELS and len(pair) == 2:
-                        qs = [(q_list[0] + q_list[1]) / np.sqrt(2)]
-                        hs = [(h_list[0] + h_list[1]) / np.sqrt(2)] if keep_modal else []
-                        ns = [pair[0]]
-                    else:
-                        qs, hs, ns = q_list, h_list, pair
-                    for k, (q, n) in enumerate(zip(qs, ns, strict=True)):
-                        offset = offsets[m][n]
-                        power = np.square(q.view(np.float64)) @ selectors[na]       # (F, 4)
-                        scale = None
-                        if offset != 0.0:              # velocity i(ω + offset) q, at ω + offset
-                            scale = ((2 * np.pi * f + offset) / (2 * np.pi * f)) ** 2
-                            power *= scale[:, None]
-                            w = _weights(f, lower, upper, offset / (2 * np.pi))
-                        else:
-                            w = w0
-                        for u, pw in enumerate((power * g[:, None], power)):
-                            per = w @ pw                                       # (band, 4)
-                            ms[u, i, j] += per[:, :2]
-                            point[u, i, j] += per[:, 2:]
-                        if keep_modal:
-                            h = hs[k] if scale is None else hs[k] * np.sqrt(scale)[:, None]
-                            _accumulate_cross(modal[i, j], h, g, w)
+                i = index[m]
+                force[i] += f2[:, :2]
+                force_transfer[i] += f2[:, 2:]
+                coherent = m in COHERENT_MODELS
+                if m not in shifted:
+                    per_n = _harmonic_power(kern, q, power, coherent)          # (|n|, F, 4)
+                    both = np.stack([per_n * g[None, :, None], per_n])          # (2, |n|, F, 4)
+                    per = w0 @ both.transpose(2, 0, 1, 3).reshape(f.size, -1)
+                    per = per.reshape(nb, 2, nn, 4).transpose(1, 2, 0, 3)      # (2, |n|, band, 4)
+                    ms[:, i] += per[..., :2]
+                    point[:, i] += per[..., 2:]
+                else:                          # velocity i(ω + offset) q̇, assigned to ω + offset
+                    omega = 2 * np.pi * f
+                    for k, n in enumerate(signed):
+                        scale = ((omega + offsets[m][k]) / omega) ** 2
+                        pw = power[kern.term_of[k]] * scale[:, None]
+                        per = shifted[m][k][:, sl] @ np.concatenate([pw * g[:, None], pw], axis=1)
+                        j = n_abs.index(abs(n))
+                        ms[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., :2]
+                        point[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., 2:]
+                if keep_modal:
+                    _accumulate_modal(modal[i], kern, h, signed, n_abs, g, f, lower, upper,
+                                      offsets[m], coherent)
     ds = _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
                            out, mob)
     ds["band_in_grid"] = ("band", ((lower >= frequency[0] - 0.5 * (frequency[1] - frequency[0]))

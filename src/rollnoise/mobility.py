@@ -117,6 +117,10 @@ def regularise_rigid_modes(system: rotation.ModalSystem,
     return dataclasses.replace(system, stiffness=stiffness)
 
 
+#: pole value of the padding after ``pole_count`` (zero residues; finite so sums stay finite)
+PADDING_POLE = -1.0 + 0.0j
+
+
 class DecompositionError(RuntimeError):
     """The pole–residue form does not reproduce the modal receptance (defective poles)."""
 
@@ -141,17 +145,37 @@ def decomposition_error(system: rotation.ModalSystem, omega: float, poles: np.nd
     return float(np.max(np.abs(approx - exact).max(axis=(1, 2)) / scale))
 
 
+def active_modes(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Indices of the modes of |n| that the mobility models use: those below ``modes.fmax_hz``
+    (``below_fmax``). modes.nc holds the same number of modes for every n so that its arrays are
+    not ragged; the extra modes of the higher n lie above fmax and are not part of the model."""
+    if "below_fmax" not in modes:
+        return np.arange(modes.sizes["mode"])
+    return np.flatnonzero(modes["below_fmax"].sel(n=abs(int(n))).values.astype(bool))
+
+
+def restrict_modes(system: rotation.ModalSystem, keep: np.ndarray) -> rotation.ModalSystem:
+    """The modal system of eq. (24) truncated to the modes ``keep``."""
+    square = {name: getattr(system, name)[np.ix_(keep, keep)] for name in (
+        "mass", "damping", "stiffness", "gyroscopic", "centrifugal", "geometric_stiffness")}
+    return dataclasses.replace(system, omega0=system.omega0[keep], **square)
+
+
 def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
                        damping: Mapping[str, float] | None):
     """Poles, modal, force and contact residues of one model and signed harmonic.
 
+    Only the modes below fmax (:func:`active_modes`) enter: 2·m_active poles; the modal
+    residues are (pole, mode) over all stored modes with zero columns for the others.
     The decomposition is checked against direct solves (:func:`decomposition_error`); a
     defective or nearly defective pole set (left after the rigid-mode regularisation) raises
     :class:`DecompositionError` naming wheel, model, n and speed instead of returning
     inaccurate residues.
     """
     frame, effects, moving = MODEL_SYSTEMS[model]
-    system = regularise_rigid_modes(rotation.modal_system(modes, n, frame, effects, damping))
+    keep = active_modes(modes, n)
+    system = regularise_rigid_modes(restrict_modes(
+        rotation.modal_system(modes, n, frame, effects, damping), keep))
     frame_omega = 0.0 if frame == "lagrangian" else omega
     poles, right, left = pole_residue(system, frame_omega)
     error = decomposition_error(system, frame_omega, poles, right, left)
@@ -164,11 +188,13 @@ def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
             f"rigid-body modes); check the modes (f0, damping) or use direct_contact_mobility")
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
         poles = poles - 1j * n * omega
-    phi = contact_shape(modes, n)                                    # (mode, direction)
+    phi = contact_shape(modes, n)[keep]                              # (mode, direction)
     force = left @ np.conj(phi)                                       # (pole, force_dir)
     response = right @ phi                                            # (pole, direction)
     contact = response[:, :, None] * force[:, None, :]
-    return poles, right, force, contact
+    modal = np.zeros((right.shape[0], modes.sizes["mode"]), dtype=complex)
+    modal[:, keep] = right
+    return poles, modal, force, contact
 
 
 def rigid_body_inverse_mass(mass: float, roll_inertia: float, half_spacing: float, r0: float,
@@ -206,25 +232,31 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     size = modes.sizes["mode"]
     directions = list(modes["contact_shape"]["direction"].values)
     nd = len(directions)
-    shape = (len(models), len(harmonics), 2 * size)
-    poles = np.zeros(shape, dtype=complex)
+    npole = 2 * max(active_modes(modes, n).size for n in harmonics)
+    shape = (len(models), len(harmonics), npole)
+    poles = np.full(shape, PADDING_POLE, dtype=complex)
+    count = np.zeros(shape[:2], dtype=np.int32)
     modal = np.zeros(shape + (size,), dtype=complex)
     force = np.zeros(shape + (nd,), dtype=complex)
     contact = np.zeros(shape + (nd, nd), dtype=complex)
     offset = np.zeros(shape[:2])
     for i, model in enumerate(models):
         for j, n in enumerate(harmonics):
-            poles[i, j], modal[i, j], force[i, j], contact[i, j] = model_pole_residue(
-                modes, n, omega, model, damping)
+            terms = model_pole_residue(modes, n, omega, model, damping)
+            k = count[i, j] = terms[0].size
+            poles[i, j, :k], modal[i, j, :k], force[i, j, :k], contact[i, j, :k] = terms
             if model == "moving_load_rotating_frame":
                 offset[i, j] = n * omega
-    coords = {"model": models, "n": harmonics, "pole": np.arange(2 * size),
+    coords = {"model": models, "n": harmonics, "pole": np.arange(npole),
               "mode": modes["mode"].values, "direction": directions,
               "force_direction": directions}
     ds = xr.Dataset(coords=coords)
     ds["poles"] = (("model", "n", "pole"), poles,
                    {"units": "rad s-1", "long_name": "poles lambda_k (response ~ 1/(i omega - "
                     "lambda_k))"})
+    ds["pole_count"] = (("model", "n"), count, {
+        "units": "1", "long_name": "number of poles (2 x modes below fmax); the poles after them "
+        "are padding with zero residues"})
     ds["modal_residue"] = (("model", "n", "pole", "mode"), modal,
                            {"units": "rad s-1", "long_name": "right residue r_k of the modal "
                             "amplitudes: q = sum_k r_k (force_residue . f)/(i omega - lambda_k)"})
@@ -303,7 +335,8 @@ def direct_contact_mobility(modes: xr.Dataset, speed_kmh: float, model: str, fre
                             damping: Mapping[str, float] | None = None,
                             harmonics: Sequence[int] | None = None) -> np.ndarray:
     """Reference: batched per-frequency solve of eq. (27)/(28)/(29), summed over n (no rigid
-    body): (frequency, direction, force_direction). For benchmarks and checks only."""
+    body), with the same modes as the pole–residue models (:func:`active_modes`):
+    (frequency, direction, force_direction). For benchmarks and checks only."""
     frame, effects, moving = MODEL_SYSTEMS[check_models([model])[0]]
     r0 = float(modes.attrs["r0"])
     omega = float(rotation.angular_speed(speed_kmh, r0))
@@ -313,10 +346,11 @@ def direct_contact_mobility(modes: xr.Dataset, speed_kmh: float, model: str, fre
         {s * v for v in stored for s in (1, -1)})
     total = 0
     for n in harmonics:
-        system = rotation.modal_system(modes, n, frame, effects, damping)
+        keep = active_modes(modes, n)
+        system = restrict_modes(rotation.modal_system(modes, n, frame, effects, damping), keep)
         shifted = w + n * omega if moving else w
         dyn = system.dynamic_stiffness(0.0 if frame == "lagrangian" else omega, shifted)
-        phi = contact_shape(modes, n)
+        phi = contact_shape(modes, n)[keep]
         q = np.linalg.solve(dyn, np.broadcast_to(np.conj(phi), dyn.shape[:1] + phi.shape))
         total = total + 1j * w[:, None, None] * np.einsum("md,fme->fde", phi, q)
     return total
