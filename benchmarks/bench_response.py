@@ -28,7 +28,7 @@ def main():
     modes_path = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "results/straight_web/modes.nc"
     speed = float(sys.argv[2]) if len(sys.argv) > 2 else 350.0
     cfg = config.load_yaml(ROOT / "config/config.yaml")
-    modes = datasets.read(modes_path)
+    modes = datasets.read(modes_path, drop=["boundary_shape"])
     grid = bands.frequency_grid(**cfg["frequency"])
     mob = mobility.wheel_mobility(modes, speed, damping=cfg["damping"],
                                   rigid_body={k: v for k, v in cfg["wheelset_rigid_body"].items()

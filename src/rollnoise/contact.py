@@ -11,8 +11,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
-import scipy.special as sps
 import xarray as xr
 
 from rollnoise import bands
@@ -66,7 +64,9 @@ def contact_modulus(youngs_modulus: float, poisson_ratio: float) -> float:
 
 def _elliptic_terms(m):
     """K(m), and D(m) = (K − E)/m = R_D(0, 1−m, 1)/3, stable as m → 0 (Carlson)."""
-    return sps.ellipk(m), sps.elliprd(0.0, 1.0 - m, 1.0) / 3.0
+    import scipy.special    # deferred, as scipy.optimize below (import cost in response jobs)
+
+    return scipy.special.ellipk(m), scipy.special.elliprd(0.0, 1.0 - m, 1.0) / 3.0
 
 
 def curvature_ratio(m):
@@ -86,6 +86,8 @@ def hertz_ellipse(load: float, curvature_rolling: float, curvature_lateral: floa
     A = (p0/E*)(b/(e²a²))(K − E), δ = (p0/E*) b K, P = (2/3)π a b p0; hence
     a³ = 3P D(m)/(2π E* A_small) with D = (K − E)/m.
     """
+    import scipy.optimize   # deferred: the response jobs import this module but not Hertz
+
     small, large = sorted((curvature_rolling, curvature_lateral))
     ratio = large / small
     if ratio == 1.0:

@@ -176,10 +176,13 @@ def _umask() -> int:
     return mask
 
 
-def read(path: str | os.PathLike) -> xr.Dataset:
-    """Read a dataset written by :func:`write` fully into memory (file closed on return)."""
+def read(path: str | os.PathLike, drop: Iterable[str] = ()) -> xr.Dataset:
+    """Read a dataset written by :func:`write` fully into memory (file closed on return),
+    without the variables ``drop`` (e.g. the wheelset's 32 MB ``boundary_shape`` in a job
+    that does not use it)."""
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such dataset; run the stage that produces it")
-    with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
+    with xr.open_dataset(path, engine="netcdf4", auto_complex=True,
+                         drop_variables=list(drop)) as ds:
         return ds.load()

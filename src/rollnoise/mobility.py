@@ -162,7 +162,7 @@ def restrict_modes(system: rotation.ModalSystem, keep: np.ndarray) -> rotation.M
 
 
 def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
-                       damping: Mapping[str, float] | None):
+                       damping: Mapping[str, float] | None, cache: dict | None = None):
     """Poles, modal, force and contact residues of one model and signed harmonic.
 
     Only the modes below fmax (:func:`active_modes`) enter: 2·m_active poles; the modal
@@ -170,9 +170,23 @@ def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
     The decomposition is checked against direct solves (:func:`decomposition_error`); a
     defective or nearly defective pole set (left after the rigid-mode regularisation) raises
     :class:`DecompositionError` naming wheel, model, n and speed instead of returning
-    inaccurate residues.
+    inaccurate residues. ``cache`` (a dict kept by the caller for one speed) shares the
+    decomposition of the three Lagrangian models (eq. 29 only shifts the poles).
     """
     frame, effects, moving = MODEL_SYSTEMS[model]
+    key = (frame, effects, int(n))
+    if cache is None or key not in cache:
+        terms = _frame_pole_residue(modes, n, omega, frame, effects, damping, model)
+        if cache is None:
+            cache = {}
+        cache[key] = terms
+    poles, modal, force, contact = cache[key]
+    if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
+        poles = poles - 1j * n * omega
+    return poles, modal, force, contact
+
+
+def _frame_pole_residue(modes, n, omega, frame, effects, damping, model):
     keep = active_modes(modes, n)
     system = regularise_rigid_modes(restrict_modes(
         rotation.modal_system(modes, n, frame, effects, damping), keep))
@@ -186,8 +200,6 @@ def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
             f"pole-residue form misses the direct solve by {error:.1e} (relative; tolerance "
             f"{DECOMPOSITION_TOLERANCE:g}): defective or nearly repeated poles (e.g. undamped "
             f"rigid-body modes); check the modes (f0, damping) or use direct_contact_mobility")
-    if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
-        poles = poles - 1j * n * omega
     phi = contact_shape(modes, n)[keep]                              # (mode, direction)
     force = left @ np.conj(phi)                                       # (pole, force_dir)
     response = right @ phi                                            # (pole, direction)
@@ -240,9 +252,10 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     force = np.zeros(shape + (nd,), dtype=complex)
     contact = np.zeros(shape + (nd, nd), dtype=complex)
     offset = np.zeros(shape[:2])
+    cache: dict = {}
     for i, model in enumerate(models):
         for j, n in enumerate(harmonics):
-            terms = model_pole_residue(modes, n, omega, model, damping)
+            terms = model_pole_residue(modes, n, omega, model, damping, cache)
             k = count[i, j] = terms[0].size
             poles[i, j, :k], modal[i, j, :k], force[i, j, :k], contact[i, j, :k] = terms
             if model == "moving_load_rotating_frame":

@@ -30,9 +30,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 import xarray as xr
-from scipy.optimize import linear_sum_assignment
 
 EFFECTS = ("gyroscopic", "centrifugal", "stress_stiffening")
 FRAMES = ("lagrangian", "eulerian")
@@ -378,10 +376,12 @@ def track_branches(vectors: np.ndarray, reference: np.ndarray) -> np.ndarray:
     ``reference``) by the assignment maximising the total modal assurance criterion, so branches
     follow eigenvector continuity, not sort order. Returns indices (speed, branch).
     """
+    import scipy.optimize   # deferred: costs ~0.5 s of import in every mobility job
+
     order = np.empty(vectors.shape[:2], dtype=int)
     previous = reference
     for s, v in enumerate(vectors):
-        _, cols = linear_sum_assignment(-modal_assurance(previous, v))
+        _, cols = scipy.optimize.linear_sum_assignment(-modal_assurance(previous, v))
         order[s] = cols
         previous = v[:, cols]
     return order
@@ -523,6 +523,8 @@ def critical_angular_speeds(system: ModalSystem) -> tuple[np.ndarray, np.ndarray
     outer = scale[:, None] * scale[None, :]
     stiffness = system.stiffness / outer
     load = (system.centrifugal - system.geometric_stiffness) / outer
+    import scipy.linalg     # deferred (import cost in the mobility jobs)
+
     alpha_beta, vectors = scipy.linalg.eig(stiffness, load, homogeneous_eigvals=True)
     alpha, beta = alpha_beta
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -7,7 +7,7 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO)  # noqa: F821
 sm = snakemake  # noqa: F821
 params = sm.params.config_slice
 options = params.get("campbell", {})
-modes = datasets.read(sm.input.modes)
+modes = datasets.read(sm.input.modes, drop=["boundary_shape"])  # radiation only
 ds = rotation.campbell(
     modes,
     speeds_kmh=params["study"]["campbell_speeds_kmh"],

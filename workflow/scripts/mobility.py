@@ -6,7 +6,7 @@ sm = snakemake  # noqa: F821
 params = sm.params.config_slice
 log = job_logger(sm.log[0], f"mobility {sm.wildcards.wheel} {sm.wildcards.speed} km/h")
 with timed(log, f"{len(params['study']['models'])} models"):
-    modes = datasets.read(sm.input.modes)
+    modes = datasets.read(sm.input.modes, drop=["boundary_shape"])  # radiation only
     ds = mobility.wheel_mobility(modes, float(sm.wildcards.speed),
                                  models=params["study"]["models"], damping=params["damping"],
                                  rigid_body=params["wheelset_rigid_body"])

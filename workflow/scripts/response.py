@@ -15,7 +15,7 @@ start = time.perf_counter()
 params = sm.params.config_slice
 speed = float(sm.wildcards.speed)
 mob = datasets.read(sm.input.mobility)
-modes = datasets.read(sm.input.modes)
+modes = datasets.read(sm.input.modes, drop=["boundary_shape"])  # radiation only
 trk = datasets.read(sm.input.track)
 grid = bands.frequency_grid(**{k: params["frequency"][k] for k in ("min_hz", "max_hz", "step_hz")})
 if trk.sizes["frequency"] != grid.size or not np.allclose(trk["frequency"].values, grid):
