@@ -5,8 +5,9 @@
 Uses the given modes.nc (default results/straight_web/modes.nc), the config's track, contact
 and ISO 3095 roughness (contact filter omitted: it only scales the density). Prints the time of
 ``interaction.response_bands``, its peak memory, the flop count of its dense kernel products,
-the rate of numpy matmul on exactly those shapes (same run), and the ratio (kernel time / time
-the same matmuls need alone) — 1 would mean the job is pure BLAS.
+the rate of numpy matmul on exactly those shapes and chunks (same run), the fraction of that
+rate the whole job reaches (1 would mean the job is pure BLAS), and the speed-up against
+eq. (27) solved per frequency (timed on 400 frequencies, scaled).
 """
 import os
 import resource
@@ -19,7 +20,8 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 
-from rollnoise import bands, config, contact, datasets, interaction, mobility, roughness, track  # noqa: E402
+from rollnoise import (bands, config, contact, datasets, interaction, mobility,  # noqa: E402
+                       rotation, roughness, track)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -46,40 +48,65 @@ def main():
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     assert all(np.all(np.isfinite(ds[v].values)) for v in ds.data_vars)
 
-    # the dense products of the kernel, same shapes, timed alone
-    nm, nn, npole = mob["poles"].shape
-    nmode = mob.sizes["mode"]
-    groups = len(interaction._model_groups(mob, list(mob["model"].values)))
-    out = interaction.wheel_outputs(modes)
-    cols = int(np.mean([out.factors["radial"][n].shape[1] + out.factors["axial"][n].shape[1]
-                        for n in out.n])) + 2
-    chunk = int(max(256, min(10000, 500_000 // (nn * npole))))
+    # the dense products of the kernel, with its shapes and chunking, timed alone
+    models = list(mob["model"].values)
+    groups = interaction._model_groups(mob, models)
+    signed = [int(v) for v in mob["n"].values]
+    n_abs = sorted({abs(n) for n in signed})
+    active = {abs(n): mobility.active_modes(modes, n) for n in signed}
+    projection, weights = interaction._projections(interaction.wheel_outputs(modes, active),
+                                                   n_abs)
     rng = np.random.default_rng(0)
-    a = rng.standard_normal((chunk, npole)) + 1j * rng.standard_normal((chunk, npole))
-    b = rng.standard_normal((npole, cols)) + 1j * rng.standard_normal((npole, cols))
-    s = rng.standard_normal((npole * nn, 4)) + 1j * rng.standard_normal((npole * nn, 4))
-    sa = rng.standard_normal((chunk, npole * nn)) + 1j * rng.standard_normal((chunk, npole * nn))
-    calls = groups * nn * int(np.ceil(grid.size / chunk))       # q = c @ (r Φ) per signed n
-    calls_s = groups * int(np.ceil(grid.size / chunk))          # Y_w = P @ contact residues
-    t0 = time.perf_counter()
-    for _ in range(max(1, calls // 20)):
-        a @ b
-    t_a = (time.perf_counter() - t0) * calls / max(1, calls // 20)
-    t0 = time.perf_counter()
-    for _ in range(max(1, calls_s // 20)):
-        sa @ s
-    t_s = (time.perf_counter() - t0) * calls_s / max(1, calls_s // 20)
-    flops = 8.0 * (calls * chunk * npole * cols + calls_s * chunk * npole * nn * 4)
-    print(f"modes: {modes_path} ({nmode} modes per n, {nn} signed harmonics, {npole} poles)")
-    print(f"speed {speed:g} km/h, {nm} models ({groups} distinct pole-residue sets), "
-          f"{grid.size} frequencies, chunk {chunk}")
+
+    def rand(*shape):
+        return rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+
+    flops, t_mm = 0.0, 0.0
+    for group in groups:
+        kern = interaction._group_kernel(mob, group[0], signed, n_abs, projection, weights, False)
+        rows = int(max(64, min(10000, 131_072 // kern.left.shape[1])))
+        chunks = int(np.ceil(grid.size / rows))
+        shapes = [((rows, kern.poles.size), (kern.poles.size, 4)),        # Y_w = P @ contact
+                  ((rows, 2), (2, kern.left.shape[1]))]                    # F @ l
+        shapes += [((rows, p.shape[0]), p.shape) for p in kern.proj_res]   # q = c @ (r Φ)
+        for sa, sb in shapes:
+            a, b = rand(*sa), rand(*sb)
+            reps = max(1, chunks // 10)
+            t0 = time.process_time()        # CPU time, as the job's (shared machine)
+            for _ in range(reps):
+                a @ b
+            t_mm += (time.process_time() - t0) * chunks / reps
+            flops += 8.0 * chunks * sa[0] * sa[1] * sb[1]
+
+    # reference: eq. (27) solved per frequency (batched np.linalg.solve of the modal dynamic
+    # stiffness, 2 force directions, each model group and signed n), on 400 frequencies
+    sample = grid[:: grid.size // 400][:400]
+    t0 = time.process_time()
+    for group in groups:
+        frame, effects, moving = mobility.MODEL_SYSTEMS[group[0]]
+        for n in signed:
+            keep = mobility.active_modes(modes, n)
+            system = mobility.restrict_modes(rotation.modal_system(
+                modes, n, frame, effects, cfg["damping"]), keep)
+            w = 2 * np.pi * sample + (n * mob.attrs["omega"] if moving else 0.0)
+            dyn = system.dynamic_stiffness(0.0 if frame == "lagrangian" else mob.attrs["omega"], w)
+            phi = mobility.contact_shape(modes, n)[keep]
+            np.linalg.solve(dyn, np.broadcast_to(np.conj(phi), dyn.shape[:1] + phi.shape))
+    t_ref = (time.process_time() - t0) * grid.size / sample.size
+
+    print(f"modes: {modes_path} ({mob.sizes['mode']} modes stored per n, "
+          f"{int(mob['pole_count'].isel(model=0).sum())} poles over {len(signed)} signed n)")
+    print(f"speed {speed:g} km/h, {len(models)} models ({len(groups)} distinct pole-residue "
+          f"sets), {grid.size} frequencies")
     print(f"response_bands: {elapsed:.2f} s wall, {cpu:.2f} s CPU on one core, peak RSS "
           f"{peak_mb:.0f} MB (load average {os.getloadavg()[0]:.1f})")
-    print(f"dense kernel products: {flops / 1e9:.1f} GFlop -> {flops / elapsed / 1e9:.2f} "
-          f"GFlop/s achieved over the whole job")
-    print(f"numpy matmul of the same shapes alone: {t_a + t_s:.2f} s "
-          f"({flops / (t_a + t_s) / 1e9:.2f} GFlop/s)")
-    print(f"ratio job time / matmul time: {elapsed / (t_a + t_s):.2f}")
+    print(f"dense kernel products: {flops / 1e9:.1f} GFlop -> {flops / cpu / 1e9:.2f} "
+          f"GFlop/s over the whole job (CPU time)")
+    print(f"numpy matmul of the same shapes alone: {t_mm:.2f} s ({flops / t_mm / 1e9:.2f} "
+          f"GFlop/s); fraction of the matmul rate reached by the job: {t_mm / cpu:.2f}")
+    print(f"eq. (27) solved per frequency (400 sampled, scaled to {grid.size}): {t_ref:.1f} s "
+          f"CPU; "
+          f"speed-up of the kernel {t_ref / cpu:.0f}x")
 
 
 if __name__ == "__main__":
