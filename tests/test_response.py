@@ -274,3 +274,36 @@ def test_figures_and_report_of_a_tiny_study(ring, tmp_path):
     assert "Overall LWA differences to Eulerian" in text
     assert "| straight_web | non-rotating |" in text
     assert "Not computed" in text                      # no wheelset in this study
+
+
+@pytest.mark.parametrize("model", ["nonrotating", "moving_load"])
+def test_second_order_pairs_match_first_order_kernel(ring, model, monkeypatch):
+    """Uncoupled modes (eqs. 28, 29) are evaluated as one second-order kernel per mode; the
+    result equals the plain pole–residue kernel (pairing disabled) and the mixed one (pairing
+    refused for n = 0 only, as on the wheelset whose degenerate n = 0 modes do not pair)."""
+    freq = FREQ[:3000]
+    y_r, y_c = _track(freq.size)
+    density = RNG.uniform(0.5, 2.0, freq.size) * 1e-12
+    mob = mb.wheel_mobility(ring, 300.0, models=[model], damping=DAMPING)
+    sel = mob.sel(model=model, n=2)
+    k = int(sel["pole_count"])
+    pairs = ia.second_order_pairs(sel["poles"].values[:k], sel["modal_residue"].values[:k],
+                                  sel["force_residue"].values[:k],
+                                  sel["contact_residue"].values[:k].reshape(-1, 4))
+    assert pairs is not None and pairs[0].size == k // 2
+    eul = mb.wheel_mobility(ring, 300.0, models=["eulerian"], damping=DAMPING).sel(
+        model="eulerian", n=2)
+    assert ia.second_order_pairs(eul["poles"].values, eul["modal_residue"].values,
+                                 eul["force_residue"].values,
+                                 eul["contact_residue"].values.reshape(-1, 4)) is None
+    runs = {}
+    original = ia.second_order_pairs
+    for name, rule in (("paired", original), ("mixed", lambda p, *a: None if (
+            np.isclose(np.abs(p).min(), np.abs(mob["poles"].sel(model=model, n=0).values)
+                       .min())) else original(p, *a)), ("plain", lambda *a: None)):
+        monkeypatch.setattr(ia, "second_order_pairs", rule)
+        runs[name] = ia.response_bands(mob, ring, freq, y_r, y_c, density)
+    for name in ("mixed", "plain"):
+        for var in ("mean_square_velocity", "point_mean_square_velocity", "contact_force"):
+            np.testing.assert_allclose(runs[name][var].values, runs["paired"][var].values,
+                                       rtol=1e-10, atol=0, err_msg=f"{name} {var}")

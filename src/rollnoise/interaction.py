@@ -266,7 +266,10 @@ class GroupKernel:
 
     Poles of every signed n side by side on one axis, each n with its own count (the modes
     below fmax, ``mobility.pole_count``): ``poles`` (pole,) the distinct pole sets (±n of the
-    non-rotating wheel share one) and ``contact`` (pole, 4) their summed contact residues. The
+    non-rotating wheel share one) and ``contact`` (pole, 4) their summed contact residues.
+    With ``partner`` λ' and ``partner_scale`` α (pole,) the kernel is 1/((iω − λ)(α iω − λ')):
+    α = 1 for a mode's pole pair of :func:`second_order_pairs`, α = 0, λ' = −1 for a pole of
+    an n whose poles do not pair (``partner_scale`` None: every α = 1). The
     *terms* are the distinct modal responses of the signed harmonics, their poles at
     ``term_slices`` of ``left`` (2, term pole) (force residues) and ``term_poles`` (term pole,)
     the index of each into ``poles`` (None: the identity); per term ``proj_res[t]`` (pole,
@@ -277,6 +280,8 @@ class GroupKernel:
     """
 
     poles: np.ndarray
+    partner: np.ndarray | None
+    partner_scale: np.ndarray | None
     contact: np.ndarray
     left: np.ndarray
     term_slices: list
@@ -290,6 +295,36 @@ class GroupKernel:
     coherent_pairs: list
 
 
+#: relative size of r_a l_aᵀ + r_b l_bᵀ below which a pole pair is one uncoupled mode
+PAIR_TOLERANCE = 1e-9
+
+
+def second_order_pairs(poles, right, left, contact):
+    """The pole–residue terms of uncoupled modes in second-order form, or None.
+
+    Where the modal system is diagonal (non-rotating and moving-load models, eqs. 28–29: mass-
+    normalised modes, modal damping), each mode j owns two poles λ_a, λ_b whose residue products
+    cancel, r_a l_aᵀ + r_b l_bᵀ = 0 (the displacement of an oscillator has no s/D term), so
+    r_a l_aᵀ/(s − λ_a) + r_b l_bᵀ/(s − λ_b) = (λ_a − λ_b) r_a l_aᵀ/((s − λ_a)(s − λ_b)):
+    one kernel per mode instead of two. Returns (λ_a, λ_b, r_a, (λ_a − λ_b) l_a,
+    (λ_a − λ_b) R_a) per mode, or None if the poles do not pair so (coupled modes).
+    """
+    if len(poles) % 2:
+        return None
+    owner = np.argmax(np.abs(right), axis=1)                    # the mode each pole belongs to
+    order = np.argsort(owner, kind="stable")
+    a, b = order[0::2], order[1::2]
+    if not np.array_equal(owner[a], owner[b]) or len(np.unique(owner[a])) != len(a):
+        return None
+    term_a = right[a, :, None] * left[a, None, :]
+    term_b = right[b, :, None] * left[b, None, :]
+    scale = np.abs(term_a).max(axis=(1, 2))
+    if not np.all(np.abs(term_a + term_b).max(axis=(1, 2)) <= PAIR_TOLERANCE * scale):
+        return None
+    gap = poles[a] - poles[b]
+    return poles[a], poles[b], right[a], gap[:, None] * left[a], gap[:, None] * contact[a]
+
+
 def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surface_weights,
                   keep_modal: bool) -> GroupKernel:
     sel = mob.sel(model=model).sel(n=signed)
@@ -300,6 +335,17 @@ def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surfac
     right = [sel["modal_residue"].values[k, a] for k, a in enumerate(active)]
     left = [sel["force_residue"].values[k, a] for k, a in enumerate(active)]
     contact = [sel["contact_residue"].values[k, a].reshape(-1, 4) for k, a in enumerate(active)]
+    pairs = [second_order_pairs(*terms) for terms in zip(poles, right, left, contact,
+                                                         strict=True)]
+    if any(p is not None for p in pairs):          # uncoupled modes (eqs. 28, 29)
+        # rows (λ, λ', α): kernel 1/((iω − λ)(α iω − λ')); unpaired poles get α = 0, λ' = −1
+        for k, p in enumerate(pairs):
+            if p is None:
+                ones = np.ones_like(poles[k])
+                poles[k] = np.stack([poles[k], -ones, 0 * ones])
+            else:
+                poles[k] = np.stack([p[0], p[1], np.ones_like(p[0])])
+                right[k], left[k], contact[k] = p[2], p[3], p[4]
     blocks, block_contact, block_of = [], [], []          # distinct pole sets
     for k in range(len(signed)):
         b = next((b for b, p in enumerate(blocks) if np.array_equal(p, poles[k])), None)
@@ -322,7 +368,7 @@ def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surfac
             terms.append(term)
             t = len(terms) - 1
         term_of.append(t)
-    starts = np.cumsum([0] + [len(p) for p in blocks])
+    starts = np.cumsum([0] + [p.shape[-1] for p in blocks])
     term_poles = np.concatenate([np.arange(starts[t[0]], starts[t[0] + 1]) for t in terms])
     sizes = np.cumsum([0] + [t[1].shape[1] for t in terms])
     nn, nt = len(n_abs), len(terms)
@@ -337,8 +383,12 @@ def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surfac
             coherent[j, members[0]] = 2.0             # |q + q|²/2 = 2|q|²
         else:
             coherent[j, members[0]] = 1.0
+    flat = np.concatenate(blocks, axis=-1)
+    paired = flat.ndim == 2
     return GroupKernel(
-        poles=np.concatenate(blocks), contact=np.concatenate(block_contact),
+        poles=flat[0] if paired else flat, partner=flat[1] if paired else None,
+        partner_scale=flat[2].real if paired and not np.all(flat[2] == 1) else None,
+        contact=np.concatenate(block_contact),
         left=np.concatenate([t[1] for t in terms], axis=1),
         term_slices=[slice(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True)],
         term_poles=None if np.array_equal(term_poles, np.arange(starts[-1])) else term_poles,
@@ -451,8 +501,12 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
             iw = 2j * np.pi * f
             g = density[sl]
             w0 = _weights(f, lower, upper)
-            # P = 1/(iω − λ) of the distinct poles (freq, pole)
+            # P = 1/(iω − λ) of the distinct poles, or 1/((iω − λ)(iω − λ')) of pole pairs
             kernel = np.subtract(iw[:, None], kern.poles[None, :])
+            if kern.partner is not None and kern.partner_scale is None:
+                kernel *= iw[:, None] - kern.partner[None, :]
+            elif kern.partner is not None:
+                kernel *= np.multiply.outer(iw, kern.partner_scale) - kern.partner[None, :]
             np.reciprocal(kernel, out=kernel)
             y_w = (kernel @ kern.contact) * iw[:, None] + inv_mass[None, :] / iw[:, None]
             fc = contact_forces(f, y_w.reshape(-1, 2, 2), y_rail[sl], y_contact[sl])
