@@ -325,75 +325,84 @@ def second_order_pairs(poles, right, left, contact):
     return poles[a], poles[b], right[a], gap[:, None] * left[a], gap[:, None] * contact[a]
 
 
-def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surface_weights,
-                  keep_modal: bool) -> GroupKernel:
+def _active_terms(mob: xr.Dataset, model: str, signed):
+    """Per signed n the poles and residues of its modes below fmax, in second-order form
+    where the modes are uncoupled: poles as rows (λ, λ', α) then (module doc, GroupKernel)."""
     sel = mob.sel(model=model).sel(n=signed)
     count = (sel["pole_count"].values if "pole_count" in sel
              else np.full(len(signed), mob.sizes["pole"]))
-    active = [slice(0, int(c)) for c in count]
-    poles = [sel["poles"].values[k, a] for k, a in enumerate(active)]
-    right = [sel["modal_residue"].values[k, a] for k, a in enumerate(active)]
-    left = [sel["force_residue"].values[k, a] for k, a in enumerate(active)]
-    contact = [sel["contact_residue"].values[k, a].reshape(-1, 4) for k, a in enumerate(active)]
-    pairs = [second_order_pairs(*terms) for terms in zip(poles, right, left, contact,
-                                                         strict=True)]
-    if any(p is not None for p in pairs):          # uncoupled modes (eqs. 28, 29)
-        # rows (λ, λ', α): kernel 1/((iω − λ)(α iω − λ')); unpaired poles get α = 0, λ' = −1
-        for k, p in enumerate(pairs):
-            if p is None:
-                ones = np.ones_like(poles[k])
-                poles[k] = np.stack([poles[k], -ones, 0 * ones])
-            else:
-                poles[k] = np.stack([p[0], p[1], np.ones_like(p[0])])
-                right[k], left[k], contact[k] = p[2], p[3], p[4]
-    blocks, block_contact, block_of = [], [], []          # distinct pole sets
-    for k in range(len(signed)):
-        b = next((b for b, p in enumerate(blocks) if np.array_equal(p, poles[k])), None)
-        if b is None:
-            blocks.append(poles[k])
-            block_contact.append(contact[k].copy())
-            b = len(blocks) - 1
-        else:
-            block_contact[b] += contact[k]
-        block_of.append(b)
-    terms, term_of = [], []                                # distinct modal responses
-    for k, n in enumerate(signed):
-        proj = projection[abs(n)]
-        if n < 0:                                     # point shapes of −n: conjugate
-            proj = np.concatenate([proj[:, :-2], np.conj(proj[:, -2:])], axis=1)
-        term = (block_of[k], left[k].T, right[k] @ proj, right[k] if keep_modal else None)
-        t = next((t for t, other in enumerate(terms) if other[0] == term[0] and all(
-            np.array_equal(a, b) for a, b in zip(other[1:3], term[1:3], strict=True))), None)
-        if t is None:
-            terms.append(term)
-            t = len(terms) - 1
-        term_of.append(t)
-    starts = np.cumsum([0] + [p.shape[-1] for p in blocks])
-    term_poles = np.concatenate([np.arange(starts[t[0]], starts[t[0] + 1]) for t in terms])
-    sizes = np.cumsum([0] + [t[1].shape[1] for t in terms])
-    nn, nt = len(n_abs), len(terms)
-    incoherent, coherent, pairs = np.zeros((nn, nt)), np.zeros((nn, nt)), []
+    names = ("poles", "modal_residue", "force_residue", "contact_residue")
+    terms = [[sel[v].values[k, :c] for v in names] for k, c in enumerate(count)]
+    for t in terms:
+        t[3] = t[3].reshape(-1, 4)
+    pairs = [second_order_pairs(*t) for t in terms]
+    if all(p is None for p in pairs):
+        return terms
+    for t, p in zip(terms, pairs, strict=True):      # unpaired poles: α = 0, λ' = −1
+        ones = np.ones_like(t[0])
+        t[:] = ([np.stack([t[0], -ones, 0 * ones])] + t[1:] if p is None
+                else [np.stack([p[0], p[1], np.ones_like(p[0])]), p[2], p[3], p[4]])
+    return terms
+
+
+def _distinct(items, same) -> tuple[list, list]:
+    """The distinct items (by ``same``) and the index of each item among them."""
+    unique, index = [], []
+    for item in items:
+        i = next((i for i, u in enumerate(unique) if same(u, item)), None)
+        if i is None:
+            unique.append(item)
+            i = len(unique) - 1
+        index.append(i)
+    return unique, index
+
+
+def _harmonic_sums(term_of, signed, n_abs) -> tuple[np.ndarray, np.ndarray, list]:
+    """(|n|, term) weights summing term powers per |n|: eq. (33) (incoherent ±n) and eq. (35)
+    (coherent; same-term pairs: |q + q|²/2 = 2|q|²), and the eq. (35) pairs of two terms."""
+    incoherent, coherent = np.zeros((2, len(n_abs), max(term_of) + 1))
+    pairs = []
     for j, na in enumerate(n_abs):
         members = [term_of[k] for k, n in enumerate(signed) if abs(n) == na]
         for t in members:
             incoherent[j, t] += 1.0
         if len(members) == 2 and members[0] != members[1]:
             pairs.append((j, members[0], members[1]))
-        elif len(members) == 2:
-            coherent[j, members[0]] = 2.0             # |q + q|²/2 = 2|q|²
         else:
-            coherent[j, members[0]] = 1.0
+            coherent[j, members[0]] = float(len(members))
+    return incoherent, coherent, pairs
+
+
+def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surface_weights,
+                  keep_modal: bool) -> GroupKernel:
+    terms = _active_terms(mob, model, signed)
+    blocks, block_of = _distinct([t[0] for t in terms], np.array_equal)   # distinct pole sets
+    block_contact = [sum(t[3] for t, b in zip(terms, block_of, strict=True) if b == i)
+                     for i in range(len(blocks))]
+    responses = []
+    for (_, right, left, _), n, b in zip(terms, signed, block_of, strict=True):
+        proj = projection[abs(n)]
+        if n < 0:                                     # point shapes of −n: conjugate
+            proj = np.concatenate([proj[:, :-2], np.conj(proj[:, -2:])], axis=1)
+        responses.append((b, left.T, right @ proj, right if keep_modal else None))
+    distinct, term_of = _distinct(responses, lambda u, v: u[0] == v[0] and all(
+        np.array_equal(x, y) for x, y in zip(u[1:3], v[1:3], strict=True)))
+    starts = np.cumsum([0] + [p.shape[-1] for p in blocks])
+    term_poles = np.concatenate([np.arange(starts[t[0]], starts[t[0] + 1]) for t in distinct])
+    sizes = np.cumsum([0] + [t[1].shape[1] for t in distinct])
+    incoherent, coherent, pairs = _harmonic_sums(term_of, signed, n_abs)
     flat = np.concatenate(blocks, axis=-1)
     paired = flat.ndim == 2
     return GroupKernel(
         poles=flat[0] if paired else flat, partner=flat[1] if paired else None,
         partner_scale=flat[2].real if paired and not np.all(flat[2] == 1) else None,
         contact=np.concatenate(block_contact),
-        left=np.concatenate([t[1] for t in terms], axis=1),
+        left=np.concatenate([t[1] for t in distinct], axis=1),
         term_slices=[slice(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True)],
         term_poles=None if np.array_equal(term_poles, np.arange(starts[-1])) else term_poles,
-        proj_res=[t[2] for t in terms], right=[t[3] for t in terms] if keep_modal else None,
-        surface_weights=[surface_weights[abs(signed[term_of.index(t)])] for t in range(nt)],
+        proj_res=[t[2] for t in distinct], right=[t[3] for t in distinct] if keep_modal else None,
+        surface_weights=[surface_weights[abs(signed[term_of.index(t)])]
+                         for t in range(len(distinct))],
         term_of=np.array(term_of), incoherent=incoherent, coherent=coherent,
         coherent_pairs=pairs)
 
