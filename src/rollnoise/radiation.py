@@ -47,7 +47,7 @@ from rollnoise import datasets
 
 AIR_DENSITY = 1.2
 SOUND_SPEED = 343.0
-_CHUNK = 100_000  # (points × φ) per kernel work array: cache-sized
+_CHUNK = 25_000  # (points × φ) per kernel work array: fits the L2 cache (fastest of 12.5k..200k)
 PHI_FACTOR = 0.6  # φ points per radian of k·2r (half the BEM.md rule; see validation.md)
 _ROW_CHUNK = 4_000_000  # (rows × elements × Gauss × φ) per assembly chunk
 
@@ -168,34 +168,71 @@ def ring_kernels(r, z, rs, zs, nrs, nzs, k: float, n_max: int, n_phi: int):
     D = n_r′(r′ − r cosφ) + n_z′(z′ − z). Inputs are 1-D arrays of equal length P.
     Returns G (P, n_max+1), H (P, n_max+1) complex and H_0^s (P,) real.
     """
+    g0s, h0s = static_ring_kernels(r, z, rs, zs, nrs, nzs)
+    G, H = _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s)
+    return G.T, H.T, h0s
+
+
+def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s):
+    """:func:`ring_kernels` given the static kernels G_0^s, H_0^s (P,) (they do not depend on
+    k), returned as G, H (n_max+1, P).
+
+    cos kR and sin kR come from τ = tan(kR/2): cos = (1−τ²)/(1+τ²), sin = 2τ/(1+τ²) (absolute
+    error ~2e-16, several times cheaper than ``np.cos`` + ``np.sin``); the four real φ-sums
+    (Re, Im of G and H) are one matrix product; work arrays of ``_CHUNK`` values are reused.
+    """
     phi, w = gauss_legendre(n_phi)
     phi = 0.5 * np.pi * (phi + 1.0)
     w = 0.5 * np.pi * w / (2.0 * np.pi)  # includes the 2/(4π) of the half-range
-    cos_n = np.cos(np.outer(phi, np.arange(n_max + 1))) * w[:, None]  # (Q, N+1)
-    P = r.size
-    G = np.empty((P, n_max + 1), complex)
-    H = np.empty((P, n_max + 1), complex)
-    h0s = np.empty(P)
+    cos_t = np.cos(np.outer(np.arange(n_max + 1), phi)) * w  # (N+1, Q)
     cphi = np.cos(phi)
-    step = max(1, _CHUNK // n_phi)
+    P, Q = r.size, n_phi
+    G = np.empty((n_max + 1, P), complex)
+    H = np.empty((n_max + 1, P), complex)
+    step = max(1, _CHUNK // Q)
+    n = min(step, P)
+    buf = np.empty((4, n, Q))  # integrands Re g, −Im g, −Re h, −Im h (without the weights)
+    R, inv_R, t, tau, tmp = (np.empty((n, Q)) for _ in range(5))
     for a in range(0, P, step):
-        s = slice(a, a + step)
+        s = slice(a, min(a + step, P))
+        m = s.stop - s.start
         x, y, dz = r[s, None], rs[s, None], zs[s, None] - z[s, None]
-        R2 = (x * x + y * y + dz * dz) - (2.0 * x * y) * cphi
-        R = np.sqrt(R2)
-        inv_R = 1.0 / R
-        D = (nrs[s, None] * y + nzs[s, None] * dz) - (nrs[s, None] * x) * cphi
-        t = D * inv_R / R2  # D/R³
-        kR = k * R
-        c, sn = np.cos(kR), np.sin(kR)  # e^{−ikR} = c − i sn
-        g_re, g_im = (c * inv_R) @ cos_n, -((sn * inv_R) @ cos_n)
+        Rm, iR, tm, ta, tp = R[:m], inv_R[:m], t[:m], tau[:m], tmp[:m]
+        bm = buf if m == n else np.empty((4, m, Q))
+        np.multiply(-2.0 * x * y, cphi, out=Rm)
+        Rm += x * x + y * y + dz * dz  # R²
+        np.multiply(-(nrs[s, None] * x), cphi, out=tm)
+        tm += nrs[s, None] * y + nzs[s, None] * dz  # D
+        tm /= Rm  # D/R²
+        np.sqrt(Rm, out=Rm)
+        np.divide(1.0, Rm, out=iR)
+        tm *= iR  # t = D/R³
+        np.multiply(0.5 * k, Rm, out=ta)
+        np.tan(ta, out=ta)  # τ = tan(kR/2)
+        np.multiply(ta, ta, out=tp)
+        c, sn = bm[0], bm[1]
+        np.subtract(1.0, tp, out=c)
+        tp += 1.0
+        np.divide(1.0, tp, out=tp)  # 1/(1+τ²)
+        c *= tp  # cos kR
+        np.multiply(ta, tp, out=sn)
+        sn *= 2.0  # sin kR;  e^{−ikR} = c − i sn
+        Rm *= k  # kR
         # −(1 + ikR) e^{−ikR} D/R³ = −t[(c + kR sn) + i(kR c − sn)]
-        h_re, h_im = -((t * (c + kR * sn)) @ cos_n), -((t * (kR * c - sn)) @ cos_n)
-        g0, h0 = static_ring_kernels(r[s], z[s], rs[s], zs[s], nrs[s], nzs[s])
-        G[s] = (g_re + (g0 - inv_R @ w)[:, None]) + 1j * g_im
-        H[s] = (h_re + (h0 + t @ w)[:, None]) + 1j * h_im
-        h0s[s] = h0
-    return G, H, h0s
+        np.multiply(Rm, sn, out=bm[2])
+        bm[2] += c
+        bm[2] *= tm
+        np.multiply(Rm, c, out=bm[3])
+        bm[3] -= sn
+        bm[3] *= tm
+        c *= iR
+        sn *= iR
+        sums = (cos_t @ bm.reshape(4 * m, Q).T).reshape(n_max + 1, 4, m)
+        G[:, s].real = sums[:, 0] + (g0s[s] - iR @ w)
+        G[:, s].imag = -sums[:, 1]
+        H[:, s].real = (h0s[s] + tm @ w) - sums[:, 2]
+        H[:, s].imag = -sums[:, 3]
+    return G, H
 
 
 # ----------------------------------------------------------------------------- assembly
@@ -239,59 +276,54 @@ class _Operators:
     c_static: np.ndarray  # (rows,) 1 + ∫ H_0^s r′ ds′
 
 
-def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_max: int, *,
-                       n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
-                       n_phi: int | None = None, contract=None) -> _Operators:
-    """Element integrals ∫_e H_n N_a r′ds′, ∫_e G_n N_a r′ds′ for rows (ring points) × elements.
+@dataclass
+class _Quadrature:
+    """Frequency-independent quadrature of collocation rows × elements (:func:`element_quadrature`).
 
-    ``row_node`` (rows,) is the boundary node index of each row (−1 for interior CHIEF rings):
-    rows on an element use the split rule at their local node (log singularity); rows closer than
-    ``near_factor`` element lengths use it at the nearest point; all other pairs ``n_gauss``
-    Gauss points. Also returns C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature.
+    Regular pairs: ``n_gauss`` Gauss points per element (``gr``… (E, g), weights ``wreg``
+    (E, g, 3) = w |dy/dξ| r′ N_a) and their static kernels ``g0``, ``h0`` (rows, E, g). Special
+    pairs (``im``, ``ie``) (P,): split rule at ξ*, points ``sr``… (P, q), weights ``wsp``
+    (P, q, 3), static kernels ``g0_sp``, ``h0_sp`` (P, q). ``c_static`` (rows,) = 1 + ∫H_0^s r′ds′.
+    """
 
-    ``contract = (orders (K,), q (K, element·3, rhs))`` saves memory: H is then assembled to
-    nodes, H (N+1, rows, node), and G is returned applied to q, G (K, rows, rhs) with
-    G[k] = ∫G_{orders[k]} q_k; neither element-local array is stored.
+    row_r: np.ndarray
+    row_z: np.ndarray
+    n_gauss: int
+    gr: np.ndarray
+    gz: np.ndarray
+    gnr: np.ndarray
+    gnz: np.ndarray
+    wreg: np.ndarray
+    g0: np.ndarray
+    h0: np.ndarray
+    im: np.ndarray
+    ie: np.ndarray
+    sr: np.ndarray
+    sz: np.ndarray
+    snr: np.ndarray
+    snz: np.ndarray
+    wsp: np.ndarray
+    g0_sp: np.ndarray
+    h0_sp: np.ndarray
+    c_static: np.ndarray
+    nodal_weights: scipy.sparse.csr_matrix  # (E·g, node): Σ_a wreg[e, g, a] at node of (e, a)
+
+
+def element_quadrature(boundary: Boundary, row_r, row_z, row_node, *, n_gauss: int = 4,
+                       n_side: int = 16, near_factor: float = 1.5) -> _Quadrature:
+    """Quadrature points, weights, static kernels and C_static of rows × elements (no k).
+
+    Rows on an element use the split rule at their local node (log singularity), rows closer than
+    ``near_factor`` element lengths at the nearest point; all other pairs ``n_gauss`` Gauss points.
     """
     X = boundary.coordinates()
     E = boundary.n_elements
-    M = row_r.size
-    # φ points per row chunk: the phase k(R* − ρ) ≤ 2k min(r, r′) ≤ 2kr of the row
-    n_phi_max = n_phi or phi_points(k, 2 * row_r.max(), n_max)
     lengths = element_lengths(boundary)
-
     xg, wg = gauss_legendre(n_gauss)
     gr, gz, gj, gnr, gnz, gN = element_points(X, xg)  # (E, g)
     wreg = (wg * gj * gr)[..., None] * gN  # (E, g, 3)
-
-    if contract is None:
-        Hloc = np.empty((n_max + 1, M, E, 3), complex)
-        Gloc = np.empty((n_max + 1, M, E, 3), complex)
-    else:
-        orders, qv = contract
-        S = incidence(boundary)
-        Hloc = np.zeros((n_max + 1, M, boundary.n_nodes), complex)  # nodal H
-        Gloc = np.zeros((len(orders), M, qv.shape[-1]), complex)  # G applied to q
-    cstat = np.ones(M)
-    order = np.argsort(row_r)
-    rows_per_chunk = max(1, _ROW_CHUNK // (E * n_gauss * n_phi_max))
-    for a in range(0, M, rows_per_chunk):
-        s = order[a:a + rows_per_chunk]
-        shape = (s.size, E, n_gauss)
-        G, H, h0 = ring_kernels(
-            np.broadcast_to(row_r[s, None, None], shape).ravel(),
-            np.broadcast_to(row_z[s, None, None], shape).ravel(),
-            np.broadcast_to(gr, shape).ravel(), np.broadcast_to(gz, shape).ravel(),
-            np.broadcast_to(gnr, shape).ravel(), np.broadcast_to(gnz, shape).ravel(),
-            k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max))
-        Hc = np.einsum("meqn,eqa->nmea", H.reshape(*shape, -1), wreg)
-        Gc = np.einsum("meqn,eqa->nmea", G.reshape(*shape, -1), wreg)
-        if contract is None:
-            Hloc[:, s], Gloc[:, s] = Hc, Gc
-        else:
-            Hloc[:, s] = (S.T @ Hc.reshape(-1, 3 * E).T).T.reshape(n_max + 1, s.size, -1)
-            Gloc[:, s] = Gc.reshape(n_max + 1, s.size, 3 * E)[orders] @ qv
-        cstat[s] += np.einsum("meq,eq->m", h0.reshape(shape), wreg.sum(-1))
+    g0, h0 = static_ring_kernels(row_r[:, None, None], row_z[:, None, None], gr, gz, gnr, gnz)
+    cstat = 1.0 + np.einsum("meq,eq->m", h0, wreg.sum(-1))
 
     # special pairs: singular (row node on the element) and near-singular
     xi_star, dist = _nearest_xi(X, row_r, row_z)
@@ -301,36 +333,107 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
     xi_star = np.where(singular, np.array([-1.0, 0.0, 1.0])[local], xi_star)
     special = singular | (dist < near_factor * lengths[None])
     im, ie = np.nonzero(special)
-    if im.size:
-        xi, w = _special_rule(xi_star[im, ie], n_side)  # (P, q)
-        sr, sz, sj, snr, snz, sN = element_points(X[ie], xi)
-        wsp = (w * sj * sr)[..., None] * sN  # (P, q, 3)
-        q = xi.shape[1]
-        G, H, h0 = ring_kernels(
-            np.repeat(row_r[im], q), np.repeat(row_z[im], q), sr.ravel(), sz.ravel(),
-            snr.ravel(), snz.ravel(), k, n_max, n_phi_max)
-        H_sp = np.einsum("pqn,pqa->npa", H.reshape(im.size, q, -1), wsp)
-        G_sp = np.einsum("pqn,pqa->npa", G.reshape(im.size, q, -1), wsp)
+    xi, w = _special_rule(xi_star[im, ie], n_side)  # (P, q)
+    sr, sz, sj, snr, snz, sN = element_points(X[ie], xi)
+    wsp = (w * sj * sr)[..., None] * sN  # (P, q, 3)
+    g0_sp, h0_sp = static_ring_kernels(row_r[im, None], row_z[im, None], sr, sz, snr, snz)
+    c_new = np.einsum("pq,pq->p", h0_sp, wsp.sum(-1))
+    c_old = np.einsum("pq,pq->p", h0[im, ie], wreg[ie].sum(-1))
+    np.add.at(cstat, im, c_new - c_old)  # replace their regular-rule share of C_static
+    cols = boundary.elements[:, None, :].repeat(n_gauss, 1)  # (E, g, 3)
+    nodal = scipy.sparse.csr_matrix(
+        (wreg.ravel(), (np.repeat(np.arange(E * n_gauss), 3), cols.ravel())),
+        shape=(E * n_gauss, boundary.n_nodes))  # duplicates (none here) would be summed
+    return _Quadrature(row_r, row_z, n_gauss, gr, gz, gnr, gnz, wreg, g0, h0, im, ie, sr, sz,
+                       snr, snz, wsp, g0_sp, h0_sp, cstat, nodal)
+
+
+def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_max: int, *,
+                       n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
+                       n_phi: int | None = None, contract=None,
+                       quadrature: _Quadrature | None = None) -> _Operators:
+    """Element integrals ∫_e H_n N_a r′ds′, ∫_e G_n N_a r′ds′ for rows (ring points) × elements.
+
+    ``row_node`` (rows,) is the boundary node index of each row (−1 for interior CHIEF rings):
+    rows on an element use the split rule at their local node (log singularity); rows closer than
+    ``near_factor`` element lengths use it at the nearest point; all other pairs ``n_gauss``
+    Gauss points. Also returns C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature.
+    ``quadrature`` (from :func:`element_quadrature` for the same rows and options) skips the
+    frequency-independent part.
+
+    ``contract = (orders (K,), q (K, element·3, rhs))`` saves memory and time: H is then
+    assembled to nodes, H (N+1, rows, node), and G is returned applied to q, G (K, rows, rhs)
+    with G[k] = ∫G_{orders[k]} q_k; neither element-local array is stored.
+    """
+    quad = quadrature or element_quadrature(boundary, row_r, row_z, row_node, n_gauss=n_gauss,
+                                            n_side=n_side, near_factor=near_factor)
+    g = quad.n_gauss
+    E = boundary.n_elements
+    M = row_r.size
+    N1 = n_max + 1
+    # φ points per row chunk: the phase k(R* − ρ) ≤ 2k min(r, r′) ≤ 2kr of the row
+    n_phi_max = n_phi or phi_points(k, 2 * row_r.max(), n_max)
+    if contract is None:
+        Hloc = np.empty((N1, M, E, 3), complex)
+        Gloc = np.empty((N1, M, E, 3), complex)
+    else:
+        orders, qv = contract
+        orders = np.asarray(orders)
+        K, rhs = len(orders), qv.shape[-1]
+        all_orders = np.array_equal(orders, np.arange(N1))
+        # G applied to q at the Gauss points: Wq[k, (e, g), r] = Σ_a wreg[e, g, a] q_k[e, a, r]
+        Wq = np.einsum("ega,kear->kegr", quad.wreg, qv.reshape(K, E, 3, rhs)).reshape(
+            K, E * g, rhs)
+        Hloc = np.zeros((N1, M, boundary.n_nodes), complex)  # nodal H
+        Gloc = np.zeros((K, M, rhs), complex)  # G applied to q
+    im, ie = quad.im, quad.ie
+    P = im.size
+    reg_G = np.empty((N1, P, g), complex)  # regular-rule kernels of the special pairs
+    reg_H = np.empty((N1, P, g), complex)
+    order = np.argsort(row_r)
+    rank = np.empty(M, int)
+    rank[order] = np.arange(M)
+    rows_per_chunk = max(1, _ROW_CHUNK // (E * g * n_phi_max))
+    for a in range(0, M, rows_per_chunk):
+        s = order[a:a + rows_per_chunk]
+        m = s.size
+        shape = (m, E, g)
+        G, H = _ring_kernels_nt(
+            np.broadcast_to(row_r[s, None, None], shape).ravel(),
+            np.broadcast_to(row_z[s, None, None], shape).ravel(),
+            np.broadcast_to(quad.gr, shape).ravel(), np.broadcast_to(quad.gz, shape).ravel(),
+            np.broadcast_to(quad.gnr, shape).ravel(), np.broadcast_to(quad.gnz, shape).ravel(),
+            k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max),
+            quad.g0[s].ravel(), quad.h0[s].ravel())
+        G, H = G.reshape(N1, m, E, g), H.reshape(N1, m, E, g)
+        here = np.flatnonzero((rank[im] >= a) & (rank[im] < a + m))
+        reg_G[:, here] = G[:, rank[im[here]] - a, ie[here]]
+        reg_H[:, here] = H[:, rank[im[here]] - a, ie[here]]
+        if contract is None:
+            Hloc[:, s] = np.einsum("nmeg,ega->nmea", H, quad.wreg)
+            Gloc[:, s] = np.einsum("nmeg,ega->nmea", G, quad.wreg)
+        else:
+            Hloc[:, s] = (H.reshape(N1 * m, E * g) @ quad.nodal_weights).reshape(N1, m, -1)
+            Gk = G.reshape(N1, m, E * g)
+            Gloc[:, s] = np.matmul(Gk if all_orders else Gk[orders], Wq)
+
+    if P:  # special pairs: singular (row node on the element) and near-singular
+        q = quad.sr.shape[1]
+        G, H = _ring_kernels_nt(
+            np.repeat(row_r[im], q), np.repeat(row_z[im], q), quad.sr.ravel(), quad.sz.ravel(),
+            quad.snr.ravel(), quad.snz.ravel(), k, n_max, n_phi_max, quad.g0_sp.ravel(),
+            quad.h0_sp.ravel())
+        H_sp = np.einsum("npq,pqa->npa", H.reshape(N1, P, q), quad.wsp)
+        G_sp = np.einsum("npq,pqa->npa", G.reshape(N1, P, q), quad.wsp)
         if contract is None:
             Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
         else:  # replace the regular-rule contribution of these pairs
-            shape = (im.size, n_gauss)
-            G, H, _ = ring_kernels(
-                np.repeat(row_r[im], n_gauss), np.repeat(row_z[im], n_gauss), gr[ie].ravel(),
-                gz[ie].ravel(), gnr[ie].ravel(), gnz[ie].ravel(), k, n_max, n_phi_max)
-            H_sp -= np.einsum("pqn,pqa->npa", H.reshape(*shape, -1), wreg[ie])
-            G_sp -= np.einsum("pqn,pqa->npa", G.reshape(*shape, -1), wreg[ie])
+            H_sp -= np.einsum("npg,pga->npa", reg_H, quad.wreg[ie])
+            G_sp -= np.einsum("npg,pga->npa", reg_G, quad.wreg[ie])
             np.add.at(Hloc, (slice(None), im[:, None], boundary.elements[ie]), H_sp)
-            qe = qv.reshape(len(orders), E, 3, -1)[:, ie]  # (K, P, 3, rhs)
+            qe = qv.reshape(K, E, 3, -1)[:, ie]  # (K, P, 3, rhs)
             np.add.at(Gloc, (slice(None), im), np.einsum("kpa,kpar->kpr", G_sp[orders], qe))
-        c_new = np.einsum("pq,pq->p", h0.reshape(im.size, q), wsp.sum(-1))
-        _, h0_reg = static_ring_kernels(
-            np.broadcast_to(row_r[im, None], (im.size, n_gauss)),
-            np.broadcast_to(row_z[im, None], (im.size, n_gauss)),
-            gr[ie], gz[ie], gnr[ie], gnz[ie])
-        c_old = np.einsum("pq,pq->p", h0_reg, wreg[ie].sum(-1))
-        np.add.at(cstat, im, c_new - c_old)  # replace their regular-rule share of C_static
-    return _Operators(Hloc, Gloc, cstat)
+    return _Operators(Hloc, Gloc, quad.c_static.copy())
 
 
 def incidence(boundary: Boundary) -> scipy.sparse.csr_matrix:
@@ -400,9 +503,13 @@ def chief_points(boundary: Boundary, count: int, *, seed: int = 0, min_depth: fl
     lo = np.array([boundary.r.min(), boundary.z.min()])
     hi = np.array([boundary.r.max(), boundary.z.max()])
     pts = lo + (hi - lo) * rng.random((candidates, 2))
-    pts = pts[_inside(pts, a, b)]
+    block = 128  # candidates per block: (block × segments) work arrays stay in cache
+    inside = np.concatenate([_inside(pts[i:i + block], a, b) for i in range(0, len(pts), block)])
+    pts = pts[inside]
     if len(pts):
-        d, thick = _depth_and_thickness(pts, a, b)
+        d, thick = (np.concatenate(v) for v in zip(*(
+            _depth_and_thickness(pts[i:i + block], a, b) for i in range(0, len(pts), block)),
+            strict=True))
         pts = pts[d >= min_depth * thick]
     if len(pts) == 0:
         raise ValueError(
@@ -426,7 +533,8 @@ def bessel_j_orders(n_max: int, x) -> np.ndarray:
     """J_0..J_{n_max}(x) for x ≥ 0, shape (n_max+1, *x.shape).
 
     Upward recurrence J_{n+1} = (2n/x)J_n − J_{n−1} from ``j0``/``j1`` (stable for n < x);
-    arguments x < n_max + 2 are recomputed by ``scipy.special.jv``.
+    arguments x < n_max + 2 are recomputed by Miller's backward recurrence
+    (:func:`_bessel_j_backward`).
     """
     x = np.asarray(x, float)
     J = np.empty((n_max + 1, *x.shape))
@@ -439,7 +547,43 @@ def bessel_j_orders(n_max: int, x) -> np.ndarray:
             J[n + 1] = n * two_over_x * J[n] - J[n - 1]
     small = x < n_max + 2
     if np.any(small):
-        J[:, small] = scipy.special.jv(np.arange(n_max + 1)[:, None], x[small][None])
+        J[:, small] = _bessel_j_backward(n_max, x[small])
+    return J
+
+
+def _bessel_j_backward(n_max: int, x, extra: int = 40) -> np.ndarray:
+    """J_0..J_{n_max}(x) (n_max+1, X) for 0 ≤ x ≲ n_max + 2 by Miller's backward recurrence.
+
+    f_{k−1} = (2k/x) f_k − f_{k+1} from f_{N+1} = 0, f_N = 1, N = n_max + ``extra`` (even),
+    normalised by J_0 + 2 Σ_k J_{2k} = 1 (Abramowitz & Stegun 9.1.46), rescaled against overflow.
+    Agrees with ``scipy.special.jv`` to ~1e-15 relative (tests/test_radiation_kernels.py) at a
+    small fraction of its cost.
+    """
+    x = np.asarray(x, float)
+    zero = x == 0.0
+    x = np.where(zero, 1.0, x)
+    N = n_max + extra + (n_max + extra) % 2
+    J = np.zeros((n_max + 1, x.size))
+    f_next, f = np.zeros(x.size), np.ones(x.size)
+    total = np.zeros(x.size)  # f_0 + 2 Σ f_{2k}
+    two_over_x = 2.0 / x
+    for k in range(N, 0, -1):  # f = f_k
+        if k % 2 == 0:
+            total += 2.0 * f
+        if k <= n_max:
+            J[k] = f
+        f, f_next = k * two_over_x * f - f_next, f
+        big = np.abs(f) > 1e200
+        if big.any():
+            f[big] *= 1e-200
+            f_next[big] *= 1e-200
+            total[big] *= 1e-200
+            J[:, big] *= 1e-200
+    J[0] = f
+    total += f
+    J /= total
+    J[:, zero] = 0.0
+    J[0, zero] = 1.0
     return J
 
 
@@ -517,8 +661,8 @@ class RadiationProblem:
             np.empty(0), np.empty(0))
         good = np.zeros(0, bool)
         if cr.size:  # a ring outside the body has C = 1 + ∫H_0^s ≠ 0 (BEM.md §d)
-            ops = integral_operators(boundary, cr, cz, np.full(cr.size, -1), 0.0, 0, **self.opts)
-            good = np.abs(ops.c_static) < 1e-4
+            quad = element_quadrature(boundary, cr, cz, np.full(cr.size, -1), **self.opts)
+            good = np.abs(quad.c_static) < 1e-4
         self.chief_r, self.chief_z = cr[good], cz[good]
         self.chief_rejected = int(np.count_nonzero(~good))
         n = boundary.n_nodes
@@ -526,6 +670,15 @@ class RadiationProblem:
         self.row_z = np.concatenate([boundary.z, self.chief_z])
         self.row_node = np.concatenate([np.arange(n), np.full(self.chief_r.size, -1)])
         self.incidence = incidence(boundary)
+        self._quadrature = None
+
+    @property
+    def quadrature(self) -> _Quadrature:
+        """Frequency-independent quadrature of all rows (computed once, reused per frequency)."""
+        if self._quadrature is None:
+            self._quadrature = element_quadrature(self.boundary, self.row_r, self.row_z,
+                                                  self.row_node, **self.opts)
+        return self._quadrature
 
     def system(self, frequency: float, n_max: int, contract=None):
         """Matrices A (N+1, rows, node), B (N+1, rows, element·3) with A p = B q, q = −ikρ0c0 v,
@@ -533,7 +686,7 @@ class RadiationProblem:
         returns A and B q (K, rows, rhs) instead, without storing B."""
         k = 2 * np.pi * frequency / self.c0
         ops = integral_operators(self.boundary, self.row_r, self.row_z, self.row_node, k, n_max,
-                                 contract=contract, **self.opts)
+                                 contract=contract, quadrature=self.quadrature, **self.opts)
         n = self.boundary.n_nodes
         c = ops.c_static[:n]
         if np.any(c > 1 + 1e-6) or np.any(c < -1e-6):
@@ -575,9 +728,14 @@ class RadiationProblem:
         q = (-1j * k * self.rho0 * self.c0) * v.reshape(n_values.size, 3 * E, -1)
         A, Gq = self.system(frequency, int(orders.max()), contract=(orders, q))
         p = np.empty((n_values.size, self.boundary.n_nodes, q.shape[-1]), complex)
+        n = self.boundary.n_nodes
         for i, order in enumerate(orders):  # one QR per harmonic, all right-hand sides at once
-            Q, Rm = scipy.linalg.qr(A[order], mode="economic", check_finite=False)
-            p[i] = scipy.linalg.solve_triangular(Rm, -(Q.conj().T @ Gq[i]), check_finite=False)
+            # least squares by the Householder QR of [A | −Gq]: its top rows hold R and Qᴴ(−Gq),
+            # so Q is never formed (half the work of QR + Qᴴb)
+            aug = np.empty((A.shape[1], n + q.shape[-1]), complex, order="F")
+            aug[:, :n], aug[:, n:] = A[order], -Gq[i]
+            (Rm,) = scipy.linalg.qr(aug, mode="r", overwrite_a=True, check_finite=False)
+            p[i] = scipy.linalg.solve_triangular(Rm[:n, :n], Rm[:n, n:], check_finite=False)
         Fp, Fq, wt = far_field_operators(self.boundary, k, n_values)
         F = Fp @ p + Fq.reshape(n_values.size, wt.size, 3 * E) @ q
         scale = np.pi / (self.rho0 * self.c0)
