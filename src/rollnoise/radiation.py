@@ -243,9 +243,16 @@ def _nearest_xi(X, px, pz, n_samples=41):
     """
     xs = np.linspace(-1.0, 1.0, n_samples)
     yr, yz, _, _, _, _ = element_points(X, xs)  # (E, S)
-    d2 = (px[:, None, None] - yr[None]) ** 2 + (pz[:, None, None] - yz[None]) ** 2
-    j = np.argmin(d2, axis=-1)
-    return xs[j], np.sqrt(np.take_along_axis(d2, j[..., None], -1)[..., 0])
+    xi = np.empty((px.size, X.shape[0]))
+    dist = np.empty_like(xi)
+    block = max(1, 20_000 // yr.size)  # rows per block: (block × E × S) stays in cache
+    for a in range(0, px.size, block):
+        s = slice(a, a + block)
+        d2 = (px[s, None, None] - yr[None]) ** 2 + (pz[s, None, None] - yz[None]) ** 2
+        j = np.argmin(d2, axis=-1)
+        xi[s] = xs[j]
+        dist[s] = np.sqrt(np.take_along_axis(d2, j[..., None], -1)[..., 0])
+    return xi, dist
 
 
 def _special_rule(xi_star, n_side):
