@@ -31,3 +31,38 @@ def test_ring_kernels_match_adaptive_quadrature(gap):
         assert abs(H[0, n] - h) < 1e-4 * abs(h), n
     h_static = adaptive(lambda p: -D(p) / (4 * np.pi * R(p) ** 3))
     assert abs(h0[0] - h_static.real) < 1e-8 * abs(h_static)
+
+
+def test_ring_kernels_equal_the_same_quadrature_written_out():
+    """The fast kernel arithmetic (cos/sin of kR from tan(kR/2), the φ-sums as one matrix
+    product, the static correction) against the same GL rule evaluated directly with np.exp."""
+    rng = np.random.default_rng(3)
+    P, k, n_max, n_phi = 300, 60.0, 10, 57
+    r, rs = 0.05 + 0.4 * rng.random(P), 0.05 + 0.4 * rng.random(P)
+    z, zs = 0.1 * rng.standard_normal(P), 0.1 * rng.standard_normal(P)
+    a = 2 * np.pi * rng.random(P)
+    nr, nz = np.cos(a), np.sin(a)
+    G, H, h0 = rad.ring_kernels(r, z, rs, zs, nr, nz, k, n_max, n_phi)
+    x, w = np.polynomial.legendre.leggauss(n_phi)
+    phi, w = 0.5 * np.pi * (x + 1), 0.5 * np.pi * w
+    R = np.sqrt(r[:, None] ** 2 + rs[:, None] ** 2 - 2 * (r * rs)[:, None] * np.cos(phi)
+                + (z - zs)[:, None] ** 2)
+    D = nr[:, None] * (rs[:, None] - r[:, None] * np.cos(phi)) + (nz * (zs - z))[:, None]
+    g0, _ = rad.static_ring_kernels(r, z, rs, zs, nr, nz)
+    cos_n = np.cos(np.outer(phi, np.arange(n_max + 1))) * w[:, None]
+    # 2∫₀^π f/(4π): GL of the full integrand plus (closed-form − GL) of the static part
+    g = (np.exp(-1j * k * R) / R) @ cos_n / (2 * np.pi) + (g0 - (1 / R) @ w / (2 * np.pi))[:, None]
+    h = (-(1 + 1j * k * R) * np.exp(-1j * k * R) * D / R ** 3) @ cos_n / (2 * np.pi) + (
+        h0 + (D / R ** 3) @ w / (2 * np.pi))[:, None]
+    np.testing.assert_allclose(G, g, rtol=0, atol=1e-13 * np.abs(g).max())
+    np.testing.assert_allclose(H, h, rtol=0, atol=1e-13 * np.abs(h).max())
+
+
+def test_bessel_orders_match_scipy_including_small_arguments():
+    """Upward recurrence (x ≥ n_max + 2) and Miller's backward recurrence (x < n_max + 2)."""
+    from scipy import special
+
+    x = np.concatenate([[0.0], np.logspace(-9, 0, 40), np.linspace(0.01, 40.0, 800)])
+    J = rad.bessel_j_orders(11, x)
+    ref = special.jv(np.arange(12)[:, None], x[None])
+    np.testing.assert_allclose(J, ref, rtol=1e-12, atol=1e-15)

@@ -194,3 +194,23 @@ def test_merged_rigid_bore_changes_sigma_by_less_than_half_a_percent(mesh):
         res = rad.RadiationProblem(b, 1000.0).solve(1000.0, [0, 1, 4], psi)
         results.append(res.power)
     np.testing.assert_allclose(results[0], results[1], rtol=5e-3)
+
+
+def test_contracted_operators_equal_element_local_ones(mesh, monkeypatch):
+    """The fast path (H assembled to nodes, G applied to q, special pairs replacing their
+    regular-rule share) equals the element-local operators; small row chunks make the chunks'
+    φ point counts differ (the old code's special-pair correction was off by ~1e-8 there)."""
+    monkeypatch.setattr(rad, "_ROW_CHUNK", 300_000)
+    f = 3000.0
+    b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))
+    problem = rad.RadiationProblem(b, f)
+    rng = np.random.default_rng(0)
+    orders = np.array([0, 3, 10])
+    shape = (3, 3 * b.n_elements, 2)
+    q = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    A_fast, Gq = problem.system(f, 10, contract=(orders, q))
+    A, B, _ = problem.system(f, 10)
+    np.testing.assert_allclose(A_fast, A, rtol=0, atol=1e-12 * np.abs(A).max())
+    for i, n in enumerate(orders):
+        ref = -(B[n] @ q[i])
+        np.testing.assert_allclose(Gq[i], ref, rtol=0, atol=1e-12 * np.abs(ref).max())

@@ -173,9 +173,9 @@ def ring_kernels(r, z, rs, zs, nrs, nzs, k: float, n_max: int, n_phi: int):
     return G.T, H.T, h0s
 
 
-def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s):
+def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s, out=None):
     """:func:`ring_kernels` given the static kernels G_0^s, H_0^s (P,) (they do not depend on
-    k), returned as G, H (n_max+1, P).
+    k), returned as G, H (n_max+1, P) (written into ``out`` = (G, H) if given).
 
     cos kR and sin kR come from τ = tan(kR/2): cos = (1−τ²)/(1+τ²), sin = 2τ/(1+τ²) (absolute
     error ~2e-16, several times cheaper than ``np.cos`` + ``np.sin``); the four real φ-sums
@@ -187,8 +187,7 @@ def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s):
     cos_t = np.cos(np.outer(np.arange(n_max + 1), phi)) * w  # (N+1, Q)
     cphi = np.cos(phi)
     P, Q = r.size, n_phi
-    G = np.empty((n_max + 1, P), complex)
-    H = np.empty((n_max + 1, P), complex)
+    G, H = out if out is not None else (np.empty((n_max + 1, P), complex) for _ in range(2))
     step = max(1, _CHUNK // Q)
     n = min(step, P)
     buf = np.empty((4, n, Q))  # integrands Re g, −Im g, −Re h, −Im h (without the weights)
@@ -401,6 +400,8 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
     rank = np.empty(M, int)
     rank[order] = np.arange(M)
     rows_per_chunk = max(1, _ROW_CHUNK // (E * g * n_phi_max))
+    # kernels of one row chunk, reused (fresh arrays would page-fault on every chunk)
+    buf_G, buf_H = (np.empty((N1, min(rows_per_chunk, M) * E * g), complex) for _ in range(2))
     for a in range(0, M, rows_per_chunk):
         s = order[a:a + rows_per_chunk]
         m = s.size
@@ -411,7 +412,8 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
             np.broadcast_to(quad.gr, shape).ravel(), np.broadcast_to(quad.gz, shape).ravel(),
             np.broadcast_to(quad.gnr, shape).ravel(), np.broadcast_to(quad.gnz, shape).ravel(),
             k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max),
-            quad.g0[s].ravel(), quad.h0[s].ravel())
+            quad.g0[s].ravel(), quad.h0[s].ravel(),
+            out=(buf_G[:, :m * E * g], buf_H[:, :m * E * g]))
         G, H = G.reshape(N1, m, E, g), H.reshape(N1, m, E, g)
         here = np.flatnonzero((rank[im] >= a) & (rank[im] < a + m))
         reg_G[:, here] = G[:, rank[im[here]] - a, ie[here]]
