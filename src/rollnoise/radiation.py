@@ -29,6 +29,8 @@ kernel vanishes there, the row reduces to C p = 0, and v_n must be 0 there.
 
 The loop over frequencies is a Python loop (each frequency is one dense BEM problem); everything
 inside it is vectorised over collocation rows, elements and quadrature points in bounded chunks.
+What does not depend on k (quadrature points and weights, special pairs, static kernels, C_static)
+is computed once per :class:`RadiationProblem` (:func:`element_quadrature`).
 """
 
 from __future__ import annotations
