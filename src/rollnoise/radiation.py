@@ -441,9 +441,16 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
         else:  # replace the regular-rule contribution of these pairs
             H_sp -= np.einsum("npg,pga->npa", reg_H, quad.wreg[ie])
             G_sp -= np.einsum("npg,pga->npa", reg_G, quad.wreg[ie])
-            np.add.at(Hloc, (slice(None), im[:, None], boundary.elements[ie]), H_sp)
-            qe = qv.reshape(K, E, 3, -1)[:, ie]  # (K, P, 3, rhs)
-            np.add.at(Gloc, (slice(None), im), np.einsum("kpa,kpar->kpr", G_sp[orders], qe))
+            # as sparse (rows × nodes) and (rows × element·3) matrices: duplicates are summed
+            nodes = boundary.elements[ie].ravel()
+            local = (3 * ie[:, None] + np.arange(3)).ravel()
+            rows = np.repeat(im, 3)
+            for n in range(N1):
+                Hloc[n] += scipy.sparse.coo_matrix(
+                    (H_sp[n].ravel(), (rows, nodes)), shape=Hloc.shape[1:]).toarray()
+            for i, n in enumerate(orders):
+                Gloc[i] += scipy.sparse.csr_matrix(
+                    (G_sp[n].ravel(), (rows, local)), shape=(M, 3 * E)) @ qv[i]
     return _Operators(Hloc, Gloc, quad.c_static.copy())
 
 
