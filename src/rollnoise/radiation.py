@@ -635,9 +635,16 @@ def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int 
         E_fun = ipow_phase * J[order]
         dE = ipow_phase * (k * sin_t[:, None, None] * nr[None] * dJ
                            + 1j * k * mu[:, None, None] * nz[None] * J[order])
-        Fp[i] = (S.T @ np.einsum("teg,ega->tea", dE, wq).reshape(n_theta, -1).T).T
-        Fq[i] = -np.einsum("teg,ega->tea", E_fun, wq)
+        Fp[i] = (S.T @ _weight_points(dE, wq).reshape(n_theta, -1).T).T
+        Fq[i] = -_weight_points(E_fun, wq)
     return Fp, Fq, wt
+
+
+def _weight_points(values, weights):
+    """Σ_g values[t, e, g] weights[e, g, a] → (t, e, a) for complex values and real weights,
+    in real arithmetic (``einsum`` would promote the weights to complex)."""
+    out = np.einsum("tegc,ega->teac", values.view(float).reshape(*values.shape, 2), weights)
+    return np.ascontiguousarray(out).view(complex)[..., 0]
 
 
 # ----------------------------------------------------------------------------- solver
