@@ -434,13 +434,13 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
             np.repeat(row_r[im], q), np.repeat(row_z[im], q), quad.sr.ravel(), quad.sz.ravel(),
             quad.snr.ravel(), quad.snz.ravel(), k, n_max, n_phi_max, quad.g0_sp.ravel(),
             quad.h0_sp.ravel())
-        H_sp = np.einsum("npq,pqa->npa", H.reshape(N1, P, q), quad.wsp)
-        G_sp = np.einsum("npq,pqa->npa", G.reshape(N1, P, q), quad.wsp)
+        H_sp = _weight_points(H.reshape(N1, P, q), quad.wsp)
+        G_sp = _weight_points(G.reshape(N1, P, q), quad.wsp)
         if contract is None:
             Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
         else:  # replace the regular-rule contribution of these pairs
-            H_sp -= np.einsum("npg,pga->npa", reg_H, quad.wreg[ie])
-            G_sp -= np.einsum("npg,pga->npa", reg_G, quad.wreg[ie])
+            H_sp -= _weight_points(reg_H, quad.wreg[ie])
+            G_sp -= _weight_points(reg_G, quad.wreg[ie])
             # as sparse (rows × nodes) and (rows × element·3) matrices: duplicates are summed
             nodes = boundary.elements[ie].ravel()
             local = (3 * ie[:, None] + np.arange(3)).ravel()
