@@ -114,7 +114,7 @@ class ConfigSources:
     """
 
     def __init__(self, files=(), overrides: Mapping | None = None):
-        self.files = [_relative(f) for f in dict.fromkeys(map(str, files))]
+        self.files = list(dict.fromkeys(_relative(str(f)) for f in files))  # a file once
         self.data = {}
         for f in self.files:
             try:
