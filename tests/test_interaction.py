@@ -96,14 +96,6 @@ def test_pole_residue_kernel_equals_direct_eq27(ring, model):
         assert np.abs(got - ref).max() < 1e-9 * np.abs(ref).max(), (model, n)
 
 
-def test_gram_factor_reproduces_gram():
-    a = RNG.normal(size=(6, 3))
-    gram = a @ a.T                                     # rank 3
-    lf = ia.gram_factor(gram)
-    assert lf.shape == (6, 3)
-    np.testing.assert_allclose(lf @ lf.T, gram, atol=1e-12 * np.abs(gram).max())
-
-
 def test_joint_gram_factor_reproduces_both_grams():
     """One factor F and weights D with F diag(D_c) Fᵀ = Γ_c for both (rank-deficient) Grams."""
     a, b = RNG.normal(size=(7, 3)), RNG.normal(size=(7, 2))

@@ -99,17 +99,6 @@ def blocked_wheel_forces(frequency, y_rail, y_contact, roughness_amplitude=1.0):
 
 
 # ----------------------------------------------------------------------------- inputs
-def gram_factor(gram: np.ndarray, rtol: float = 1e-13) -> np.ndarray:
-    """L (mode, rank) with L Lᵀ = Γ for a real symmetric PSD Gram matrix (eigen-decomposition;
-    eigenvalues below rtol·max, i.e. round-off, are dropped)."""
-    gram = 0.5 * (np.asarray(gram) + np.asarray(gram).T).real
-    values, vectors = np.linalg.eigh(gram)
-    keep = values > rtol * max(values.max(initial=0.0), 0.0)
-    if not keep.any():
-        return np.zeros((gram.shape[0], 1))
-    return vectors[:, keep] * np.sqrt(values[keep])
-
-
 def joint_gram_factor(gram_radial: np.ndarray, gram_axial: np.ndarray,
                       rtol: float = 1e-13) -> tuple[np.ndarray, np.ndarray]:
     """One factor for both surface Gram matrices: F (mode, rank) and weights D (rank, 2) with
