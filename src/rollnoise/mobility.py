@@ -174,12 +174,10 @@ def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
     decomposition of the three Lagrangian models (eq. 29 only shifts the poles).
     """
     frame, effects, moving = MODEL_SYSTEMS[model]
+    cache = {} if cache is None else cache
     key = (frame, effects, int(n))
-    if cache is None or key not in cache:
-        terms = _frame_pole_residue(modes, n, omega, frame, effects, damping, model)
-        if cache is None:
-            cache = {}
-        cache[key] = terms
+    if key not in cache:
+        cache[key] = _frame_pole_residue(modes, n, omega, frame, effects, damping, model)
     poles, modal, force, contact = cache[key]
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
         poles = poles - 1j * n * omega
@@ -187,6 +185,8 @@ def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
 
 
 def _frame_pole_residue(modes, n, omega, frame, effects, damping, model):
+    """Poles and residues of one frame and set of effects (the moving-load models then shift
+    the poles, eq. 29)."""
     keep = active_modes(modes, n)
     system = regularise_rigid_modes(restrict_modes(
         rotation.modal_system(modes, n, frame, effects, damping), keep))
