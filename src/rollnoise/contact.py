@@ -130,9 +130,14 @@ def lateral_contact_stiffness(hertz: HertzContact, material: Mapping) -> float:
         2.0 - material["poisson_ratio"])
 
 
+def creep_damping_times_speed(hertz: HertzContact, material: Mapping, c22: float) -> float:
+    """c_y V = G a b C22 (N): the speed-independent part of Kalker's lateral creep damper."""
+    return float(shear_modulus(material) * hertz.a * hertz.b * c22)
+
+
 def creep_damping(hertz: HertzContact, material: Mapping, c22: float, speed):
     """Lateral creep damper c_y = G a b C22 / V (N s/m), Kalker (PHYSICS.md); speed in m/s."""
-    return shear_modulus(material) * hertz.a * hertz.b * c22 / np.asarray(speed, dtype=float)
+    return creep_damping_times_speed(hertz, material, c22) / np.asarray(speed, dtype=float)
 
 
 # --------------------------------------------------------------------------- contact filter
@@ -296,7 +301,7 @@ def contact_mobilities(frequency, params: Mapping, material: Mapping,
     hertz = wheel_rail_hertz(params, material)
     k_v = hertz.stiffness
     k_t = lateral_contact_stiffness(hertz, material)
-    c_y_speed = float(creep_damping(hertz, material, params["creep_coefficient_c22"], 1.0))
+    c_y_speed = creep_damping_times_speed(hertz, material, params["creep_coefficient_c22"])
     omega = 2 * np.pi * np.asarray(frequency, dtype=float)
     mob = "m/(N s)"
     return xr.Dataset({

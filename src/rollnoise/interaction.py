@@ -417,23 +417,20 @@ def _harmonic_power(kern: GroupKernel, q, power, coherent: bool) -> np.ndarray:
     return per_n
 
 
-def _accumulate_modal(target, kern: GroupKernel, h, signed, n_abs, g, f, lower, upper,
+def _accumulate_modal(target, kern: GroupKernel, h, signed, n_abs, g, f, weights,
                       offsets, coherent: bool):
     """Band cross-spectral matrices of the modal velocities (|n|, band, mode, mode) of one
-    model (eqs. 33/35 combinations, frame shift as in the mean squares)."""
-    w0 = _weights(f, lower, upper)
+    model (eqs. 33/35 combinations, frame shift as in the mean squares); ``weights[k]``: the
+    chunk's band weights of signed harmonic k (shifted for the rotating-frame model)."""
     for j, na in enumerate(n_abs):
         pair = [k for k, n in enumerate(signed) if abs(n) == na]
         hs = [h[kern.term_of[k]] for k in pair]
         if coherent and len(pair) == 2:
             hs, pair = [(hs[0] + hs[1]) / np.sqrt(2)], pair[:1]
         for hk, k in zip(hs, pair, strict=True):
-            w = w0
             if offsets[k] != 0.0:
-                scale = (2 * np.pi * f + offsets[k]) / (2 * np.pi * f)
-                hk = hk * scale[:, None]
-                w = _weights(f, lower, upper, offsets[k] / (2 * np.pi))
-            _accumulate_cross(target[j], hk, g, w)
+                hk = hk * ((2 * np.pi * f + offsets[k]) / (2 * np.pi * f))[:, None]
+            _accumulate_cross(target[j], hk, g, weights[k])
 
 
 def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contact,
@@ -540,7 +537,9 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                         ms[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., :2]
                         point[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., 2:]
                 if keep_modal:
-                    _accumulate_modal(modal[i], kern, h, signed, n_abs, g, f, lower, upper,
+                    weights = ([w[:, sl].tocsr() for w in shifted[m]] if m in shifted
+                               else [w0] * len(signed))
+                    _accumulate_modal(modal[i], kern, h, signed, n_abs, g, f, weights,
                                       offsets[m], coherent)
     ds = _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
                            out, mob)
