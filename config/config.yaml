@@ -18,9 +18,14 @@ study:
 wheels_dir: config/wheels
 
 frequency:
-  min_hz: 10.0
+  min_hz: 10.0          # the analysis bands: nominal 10 Hz ... 10 kHz, each covered whole
   max_hz: 10000.0
-  step_hz: 0.1
+  grid: adaptive        # adaptive: pole-aware quadrature per response job | uniform: step_hz bins
+  adaptive:
+    points_per_bandwidth: 4   # Gauss nodes per half-power bandwidth of every pole
+    points_per_decade: 3      # Gauss nodes per decade of distance in a pole's tails
+    max_width: 0.02           # widest panel, fraction of its frequency
+  step_hz: 0.1          # uniform grid (the paper's 0.1 Hz) and the track dataset's grid
 
 material:            # steel; the paper's "2.1 GPa" is a typo for 2.1e+11 Pa
   youngs_modulus: 2.1e+11

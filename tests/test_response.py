@@ -5,7 +5,7 @@ import pytest
 import xarray as xr
 
 from ring_modes import ring_modes, ring_parameters
-from rollnoise import bands
+from rollnoise import bands, quadrature
 from rollnoise import interaction as ia
 from rollnoise import mobility as mb
 from rollnoise import soundpower as sw
@@ -238,13 +238,22 @@ def test_a_weighted_overall_of_a_flat_spectrum():
     """Independent check of LWA: equal band power P → 10 log10(P Σ 10^(A_b/10)/1e-12)."""
     b = bands.third_octave_bands(10, 10000)
     power = xr.DataArray(np.full(b["centre"].size, 1e-6), dims="band")
-    include = sw.overall_bands(b["upper"], 10000.0, 0.1)
-    assert include.sum() == b["centre"].size - 1           # up to the 8 kHz band
     a = np.array([-70.4, -63.4, -56.7, -50.5, -44.7, -39.4, -34.6, -30.2, -26.2, -22.5, -19.1,
                   -16.1, -13.4, -10.9, -8.6, -6.6, -4.8, -3.2, -1.9, -0.8, 0.0, 0.6, 1.0, 1.2,
-                  1.3, 1.2, 1.0, 0.5, -0.1, -1.1])           # IEC 61672-1 table, 10 Hz..8 kHz
-    expected = 10 * np.log10(1e-6 * np.sum(10 ** (a / 10)) / 1e-12)
+                  1.3, 1.2, 1.0, 0.5, -0.1, -1.1, -2.5])     # IEC 61672-1 table, 10 Hz..10 kHz
+    # the uniform grid 10 Hz..10 kHz covers neither end band whole: both are left out
+    grid = quadrature.uniform_quadrature(10.0, 10000.0, 0.1)
+    include = grid.bands_covered(b["lower"], b["upper"])
+    assert include.sum() == b["centre"].size - 2 and not include[0] and not include[-1]
+    expected = 10 * np.log10(1e-6 * np.sum(10 ** (a[1:-1] / 10)) / 1e-12)
     assert abs(float(sw.a_weighted_overall(power, b["centre"], include)) - expected) < 0.02
+    # the adaptive rule covers every band whole
+    span, _ = quadrature.analysis_range({"min_hz": 10.0, "max_hz": 10000.0})
+    whole = quadrature.Quadrature(np.array([span.mean()]), np.array([np.ptp(span)]), "adaptive",
+                                  *span).bands_covered(b["lower"], b["upper"])
+    expected = 10 * np.log10(1e-6 * np.sum(10 ** (a / 10)) / 1e-12)
+    assert whole.all()
+    assert abs(float(sw.a_weighted_overall(power, b["centre"], whole)) - expected) < 0.02
 
 
 def test_figures_and_report_of_a_tiny_study(ring, tmp_path):

@@ -59,7 +59,7 @@ import numpy as np
 import scipy.sparse as sp
 import xarray as xr
 
-from rollnoise import bands, mobility, roughness
+from rollnoise import bands, mobility, quadrature, roughness
 
 COMPONENTS = ("radial", "axial")
 POINTS = ("contact", "web_centre")
@@ -167,19 +167,27 @@ def wheel_outputs(modes: xr.Dataset, active: Mapping[int, np.ndarray] | None = N
 
 def roughness_density(frequency, speed_kmh: float, rough: xr.Dataset,
                       contact_filter: xr.Dataset) -> np.ndarray:
-    """Filtered combined roughness density G_r (m²/Hz) on the grid at the train speed.
+    """Filtered combined roughness density G_r (m²/Hz) at the train speed, at the nodes of
+    ``frequency`` (a :class:`rollnoise.quadrature.Quadrature` or a uniform grid).
 
-    Band mean squares of ``roughness.nc`` times the contact filter |H|² (``filter_db``), spread
-    over the grid bins the band's wavelengths map to (roughness.frequency_density).
+    Band mean squares of ``roughness.nc`` times the contact filter |H|² (``filter_db``). On the
+    uniform grid each band is spread over the bins its wavelengths map to
+    (roughness.frequency_density, the paper's method); on the adaptive rule, whose panels end
+    at f = V/λ_edge, the density is the exact band value r_b²/(V/λ_lower − V/λ_upper)
+    (roughness.band_density).
     """
     if not np.allclose(rough["wavelength_centre"].values,
                        contact_filter["wavelength_centre"].values, rtol=1e-9):
         raise ValueError("roughness.nc and contact_filter.nc have different wavelength bands "
                          "(config roughness.wavelength_min_m/max_m); rebuild both")
     filtered = rough["mean_square"].values * 10.0 ** (contact_filter["filter_db"].values / 10)
-    return roughness.frequency_density(frequency, speed_kmh / 3.6,
-                                       rough["wavelength_lower"].values,
-                                       rough["wavelength_upper"].values, filtered)
+    args = (speed_kmh / 3.6, rough["wavelength_lower"].values, rough["wavelength_upper"].values,
+            filtered)
+    if isinstance(frequency, quadrature.Quadrature):
+        if frequency.kind == "adaptive":
+            return roughness.band_density(frequency.frequency, *args)
+        frequency = frequency.frequency
+    return roughness.frequency_density(frequency, *args)
 
 
 def analysis_bands(frequency) -> dict:
@@ -188,15 +196,6 @@ def analysis_bands(frequency) -> dict:
     b = bands.third_octave_bands(10.0, 10000.0)
     keep = (b["upper"] > frequency[0]) & (b["lower"] < frequency[-1])
     return {k: v[keep] for k, v in b.items()}
-
-
-def _weights(frequency, lower, upper, shift_hz: float = 0.0) -> sp.csr_matrix:
-    """Band weights of the bins at |f + shift| (negative frequencies fold onto |f|)."""
-    shifted = np.asarray(frequency) + shift_hz
-    w = bands.band_weights(shifted, lower, upper)
-    if shifted[0] - 0.5 * (shifted[1] - shifted[0]) < 0:
-        w = w + bands.band_weights(shifted, -np.asarray(upper), -np.asarray(lower))
-    return w.tocsr()
 
 
 # ----------------------------------------------------------------------------- kernel
@@ -439,18 +438,22 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                    rail_cross_sign: float = 1.0, max_elements: int = 131_072) -> xr.Dataset:
     """Band-integrated contact forces and wheel mean-square velocities of every model.
 
-    ``frequency``: the uniform analysis grid (Hz); ``y_rail``, ``y_contact``: (freq, 2, 2) on
-    it (track.rail_mobility_matrix, contact.contact_mobility_from_dataset); ``density``: the
-    roughness density G_r (m²/Hz) on the grid (None: 1 m²/Hz, the per-unit-roughness transfer).
-    Memory is bounded: frequency chunks of at most ``chunk`` bins and ``max_elements`` complex
-    numbers in the (freq × all poles) matrix P; nothing of size (model, n, mode, freq) is
-    formed. Returns (model, band[, n, component | point | direction]) variables, module doc.
+    ``frequency``: the frequency rule, a :class:`rollnoise.quadrature.Quadrature` (nodes and
+    weights; adaptive or uniform) or a uniform grid (Hz, the paper's bins); ``y_rail``,
+    ``y_contact``: (node, 2, 2) at its nodes (track.rail_mobility_matrix,
+    contact.contact_mobility_from_dataset); ``density``: the roughness density G_r (m²/Hz) at
+    the nodes (None: 1 m²/Hz, the per-unit-roughness transfer). Memory is bounded: chunks of
+    at most ``chunk`` nodes and ``max_elements`` complex numbers in the (node × all poles)
+    matrix P; nothing of size (model, n, mode, node) is formed. Returns (model, band[, n,
+    component | point | direction]) variables, module doc.
     """
-    frequency = np.asarray(frequency, dtype=float)
+    quad = (frequency if isinstance(frequency, quadrature.Quadrature)
+            else quadrature.uniform_grid_quadrature(frequency))
+    frequency = quad.frequency
     nf = frequency.size
     if np.shape(y_rail) != (nf, 2, 2) or np.shape(y_contact) != (nf, 2, 2):
-        raise ValueError("track.nc: rail/contact mobilities are not on the analysis frequency "
-                         "grid (config frequency); rebuild track.nc")
+        raise ValueError("rail/contact mobilities are not on the response frequency nodes "
+                         f"({nf}); evaluate them at the quadrature's nodes")
     if list(mob["direction"].values) != list(COMPONENTS):
         raise ValueError(f"mobility: directions must be {COMPONENTS}, got "
                          f"{list(mob['direction'].values)}")
@@ -458,7 +461,7 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                                    else [str(m) for m in mob["model"].values])
     density = np.ones(nf) if density is None else np.asarray(density, dtype=float)
     if density.shape != (nf,) or np.any(density < 0) or not np.all(np.isfinite(density)):
-        raise ValueError("roughness density must be finite, >= 0 and on the frequency grid")
+        raise ValueError("roughness density must be finite, >= 0 and on the frequency nodes")
     band_set = dict(band_set) if band_set is not None else analysis_bands(frequency)
     lower, upper = band_set["lower"], band_set["upper"]
     nb = lower.size
@@ -481,13 +484,14 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     projection, surface_weights = _projections(out, n_abs)
     inv_mass = mob["rigid_body_inverse_mass"].values.reshape(4)
     index = {m: i for i, m in enumerate(models)}
+    plain = quad.band_weights(lower, upper).tocsc()
     for group in _model_groups(mob, models):
         kern = _group_kernel(mob, group[0], signed, n_abs, projection, surface_weights,
                              keep_modal)
         offsets = {m: mob["velocity_frequency_offset"].sel(model=m).sel(n=signed).values
                    for m in group}
-        # shifted band weights (rotating-frame models) once per signed n over the whole grid
-        shifted = {m: [_weights(frequency, lower, upper, o / (2 * np.pi)).tocsc()
+        # shifted band weights (rotating-frame models) once per signed n over all nodes
+        shifted = {m: [quad.band_weights(lower, upper, o / (2 * np.pi)).tocsc()
                        for o in offsets[m]] for m in group if np.any(offsets[m] != 0)}
         rows = int(max(64, min(chunk, max_elements // kern.left.shape[1])))
         for start in range(0, nf, rows):
@@ -495,7 +499,7 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
             f = frequency[sl]
             iw = 2j * np.pi * f
             g = density[sl]
-            w0 = _weights(f, lower, upper)
+            w0 = plain[:, sl].tocsr()
             # P = 1/(iω − λ) of the distinct poles, or 1/((iω − λ)(iω − λ')) of pole pairs
             kernel = np.subtract(iw[:, None], kern.poles[None, :])
             if kern.partner is not None and kern.partner_scale is None:
@@ -543,10 +547,9 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                                       offsets[m], coherent)
     ds = _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
                            out, mob)
-    ds["band_in_grid"] = ("band", ((lower >= frequency[0] - 0.5 * (frequency[1] - frequency[0]))
-                                   & (upper <= frequency[-1] + 0.5 * (frequency[1] - frequency[0]))
-                                   ).astype(np.int8),
-                          {"units": "1", "long_name": "band wholly inside the frequency grid"})
+    ds["band_in_grid"] = ("band", quad.bands_covered(lower, upper).astype(np.int8), {
+        "units": "1", "long_name": "band wholly inside the integration range"})
+    ds.attrs.update(frequency_rule=quad.kind, frequency_nodes=quad.size)
     return ds
 
 
@@ -607,3 +610,160 @@ def _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer,
                          "(negative frequencies folded onto |f|)",
         axes="vertical downward (= wheel radial outward), lateral = wheel +z")
     return ds
+
+
+def track_mobility_function(params: Mapping, speed_kmh: float):
+    """Y_t(f) = rail (in the wheel's axes) + contact mobility (freq, 2, 2) at frequencies f (Hz)
+    at train speed ``speed_kmh``, from the config slices ``track``, ``contact``, ``material``:
+    the Timoshenko track (rollnoise.track) and the Hertz contact spring with the lateral creep
+    damper (rollnoise.contact), cheap at any frequencies, so every response job evaluates them
+    at its own nodes. The Hertz contact is solved once."""
+    from rollnoise import contact, track
+
+    track.check_track(params["track"])
+    hertz = contact.wheel_rail_hertz(params["contact"], params["material"])
+    k_v = hertz.stiffness
+    k_t = contact.lateral_contact_stiffness(hertz, params["material"])
+    creep = speed_kmh / 3.6 / contact.creep_damping_times_speed(
+        hertz, params["material"], params["contact"]["creep_coefficient_c22"])
+
+    def mobility(frequency, rail_cross_sign: float = 1.0):
+        f = np.atleast_1d(np.asarray(frequency, dtype=float))
+        iw = 2j * np.pi * f
+        out = np.empty((f.size, 2, 2), dtype=complex)
+        out[:, 0, 0] = track.rail_point_mobility(f, params["track"], "vertical")
+        out[:, 1, 1] = track.rail_point_mobility(f, params["track"], "lateral")
+        out[:, 0, 1] = out[:, 1, 0] = rail_cross_sign * track.cross_mobility(
+            out[:, 0, 0], out[:, 1, 1], params["track"]["cross_factor"])
+        out[:, 0, 0] += iw / k_v
+        out[:, 1, 1] += iw / k_t + creep
+        return out
+
+    return mobility
+
+
+def wheel_response(mob: xr.Dataset, modes: xr.Dataset, rough: xr.Dataset,
+                   contact_filter: xr.Dataset, params: Mapping, speed_kmh: float,
+                   rule: quadrature.Quadrature | None = None, band_set: Mapping | None = None
+                   ) -> xr.Dataset:
+    """The response stage of one (wheel, speed): the frequency rule of config ``frequency``
+    (:func:`rollnoise.quadrature.response_quadrature`, or ``rule`` with its ``band_set``),
+    rail and contact mobilities and the filtered roughness at its nodes, then
+    :func:`response_bands`. ``params``: config slices frequency, track, contact, material,
+    radiation."""
+    track_mobility = track_mobility_function(params, speed_kmh)
+    if rule is None:
+        edges = np.append(rough["wavelength_lower"].values, rough["wavelength_upper"].values[-1])
+        extra = []
+        if params["frequency"].get("grid", "adaptive") == "adaptive":
+            span, _ = quadrature.analysis_range(params["frequency"])
+            extra = [coupled_poles(mob, group[0], track_mobility, *span)
+                     for group in _model_groups(mob, [str(m) for m in mob["model"].values])]
+        rule, band_set = quadrature.response_quadrature(params["frequency"], mob, speed_kmh,
+                                                        edges, extra_poles=extra)
+    y_track = track_mobility(rule.frequency)
+    density = roughness_density(rule, speed_kmh, rough, contact_filter)
+    # Y_t holds rail + contact; response_bands adds them, so pass the sum once
+    return response_bands(mob, modes, rule, y_track, np.zeros_like(y_track), density,
+                          band_set=band_set,
+                          keep_modal=params.get("radiation", {}).get("model") == "modal")
+
+
+# ----------------------------------------------------------------------------- coupled poles
+def _contact_terms(mob: xr.Dataset, model: str):
+    """Poles λ_k (pole,) and contact residues C_k (pole, 2, 2) of every signed n below fmax,
+    with the wheel's contact mobility Y_w(s) = s Σ_k C_k/(s − λ_k) + M/s (M the rigid-body
+    inverse mass)."""
+    sel = mob.sel(model=model)
+    poles = sel["poles"].values
+    residues = sel["contact_residue"].values
+    if "pole_count" in sel:
+        keep = np.arange(poles.shape[-1]) < sel["pole_count"].values[:, None]
+    else:
+        keep = np.ones(poles.shape, bool)
+    return poles[keep], residues[keep].reshape(-1, 2, 2)
+
+
+def _wheel_contact_mobility(s, poles, residues, inv_mass):
+    """Y_w(s) (…, 2, 2) at complex s (rad/s)."""
+    s = np.asarray(s, dtype=complex)
+    y = ((s[:, None] / (s[:, None] - poles[None, :])) @ residues.reshape(-1, 4)).reshape(-1, 2, 2)
+    return y + inv_mass[None] / s[:, None, None]
+
+
+def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upper: float,
+                  window: float = 2.0 ** (1.0 / 3.0), newton: int = 4) -> np.ndarray:
+    """Poles (rad/s) of the wheel coupled to rail and contact in [lower, upper] (Hz): the
+    roots of det[Y_w(s) + Y_t(ω)] = 0 (eq. 30's matrix; ``track_mobility(f)`` gives the rail
+    plus contact mobility Y_t (freq, 2, 2) at real frequencies f).
+
+    Where the contact spring dominates Y_t (high frequencies) the coupled resonances are as
+    sharp as the wheel's own modes but shifted from them, so a frequency rule built from the
+    wheel's poles alone would miss them. Per frequency window (ratio ``window``) Y_t is frozen
+    at the window centre and the poles outside [f_a/r, r f_b] (r the window ratio, conjugate
+    poles included) are lumped into a constant;
+    each C_k is of rank one (a_k b_kᵀ), so Y(s) = D + Σ λ_k a_k b_kᵀ/(s − λ_k) and its zeros
+    are the eigenvalues of Λ − B D⁻¹ A (a state-space realisation). ``newton`` steps of
+    Newton's method on det Y(s) with the full Y_w and Y_t at the root's frequency refine them.
+    """
+    poles, residues = _contact_terms(mob, model)
+    inv_mass = mob["rigid_body_inverse_mass"].values.reshape(2, 2).astype(complex)
+    big = np.abs(residues).reshape(-1, 4).argmax(axis=1)
+    i, j = np.divmod(big, 2)
+    k = np.arange(poles.size)
+    pivot = residues[k, i, j]
+    ok = np.abs(pivot) > 0
+    a = np.where(ok[:, None], residues[k, :, j], 0.0)                       # (pole, 2)
+    b = np.where(ok[:, None], residues[k, i, :] / np.where(ok, pivot, 1.0)[:, None], 0.0)
+    freq = poles.imag / (2 * np.pi)
+    edges = np.geomspace(lower, upper, max(2, int(np.ceil(np.log(upper / lower)
+                                                          / np.log(window)))) + 1)
+    y_centres = track_mobility(np.sqrt(edges[:-1] * edges[1:]))
+    roots = []
+    for w, (fa, fb) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
+        centre = np.sqrt(fa * fb)
+        s0 = 2j * np.pi * centre
+        near = ok & (freq >= fa / window) & (freq <= fb * window)
+        if not near.any():
+            continue
+        d = ((s0 / (s0 - poles)) @ residues.reshape(-1, 4)).reshape(2, 2) \
+            + inv_mass / s0 + y_centres[w]
+        try:
+            d_inv = np.linalg.inv(d)
+        except np.linalg.LinAlgError:
+            roots.append(np.empty(0, complex))
+            continue
+        # weakly coupled poles (root within a tenth of their half-width of the free pole)
+        # stay lumped in D: their coupled poles are the free ones
+        shift = np.abs(poles * np.einsum("ki,ij,kj->k", b, d_inv, a))
+        near &= shift > 0.1 * np.abs(poles.real)
+        if not near.any():
+            roots.append(np.empty(0, complex))
+            continue
+        d = d - ((s0 / (s0 - poles[near]) - 1.0) @ residues[near].reshape(-1, 4)).reshape(2, 2)
+        d_inv = np.linalg.inv(d)
+        lam = poles[near]
+        system = np.diag(lam) - b[near] @ d_inv @ (a[near] * lam[:, None]).T
+        values = np.linalg.eigvals(system)
+        inside = (values.imag >= 2 * np.pi * fa) & (values.imag < 2 * np.pi * fb)
+        roots.append(values[inside])
+    if not roots:
+        return np.empty(0, complex)
+    s = np.concatenate(roots)
+
+    def det(z):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            y = _wheel_contact_mobility(z, poles, residues, inv_mass) + track_mobility(
+                np.clip(z.imag / (2 * np.pi), lower, upper))
+        return y[:, 0, 0] * y[:, 1, 1] - y[:, 0, 1] * y[:, 1, 0]
+
+    s = s[np.isfinite(s)]
+    for _ in range(newton):
+        h = 1e-7 * np.abs(s) + 1e-6
+        value, slope = det(s), (det(s + h) - det(s - h)) / (2 * h)
+        good = np.isfinite(value) & np.isfinite(slope) & (slope != 0)
+        step = np.where(good, value / np.where(good, slope, 1.0), 0.0)
+        # at most half the damping per step: a root never crosses to the unstable side
+        s = s - np.minimum(np.abs(step), 0.5 * np.abs(s.real) + 1e-3) * np.exp(
+            1j * np.angle(step))
+    return s[np.isfinite(s) & (s.real < 0)]

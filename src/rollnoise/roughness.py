@@ -171,6 +171,25 @@ def frequency_density(frequency, speed: float, wavelength_lower, wavelength_uppe
     return np.where(inside, density_band[band], 0.0)
 
 
+def band_density(frequency, speed: float, wavelength_lower, wavelength_upper,
+                 mean_square) -> np.ndarray:
+    """Roughness spectral density (m²/Hz) at any frequencies, at ``speed`` (m/s): band b's mean
+    square spread uniformly over its frequency interval (V/λ_upper,b, V/λ_lower,b], i.e.
+    r_b²/(V/λ_lower,b − V/λ_upper,b); 0 outside every band. Its integral over a band's interval
+    is r_b² exactly (the adaptive rule puts panel ends at those edges)."""
+    frequency = np.asarray(frequency, dtype=float)
+    lower = np.asarray(wavelength_lower, dtype=float)
+    upper = np.asarray(wavelength_upper, dtype=float)
+    width = speed / lower - speed / upper
+    wavelength = speed / frequency
+    band = np.searchsorted(upper, wavelength, side="left")      # first band with λ ≤ upper
+    inside = band < lower.size
+    inside[inside] &= wavelength[inside] > lower[band[inside]]
+    out = np.zeros(frequency.size)
+    out[inside] = np.asarray(mean_square, dtype=float)[band[inside]] / width[band[inside]]
+    return out
+
+
 def check_wavelength_coverage(params: Mapping, frequency: Mapping, speeds_kmh,
                               source: str = "config") -> None:
     """The wavelength bands must cover V/f for all study speeds and analysis frequencies."""

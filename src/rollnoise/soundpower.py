@@ -12,8 +12,10 @@ Two radiation models (config ``radiation.model``):
   into squared amplitudes, |R|² = 2 G_r df); one component ``total`` (whole surface).
 
 SWL in dB re 1e-12 W. The overall A-weighted level LWA is the energetic sum of the A-weighted
-bands whose upper edge lies inside the analysis range (10 Hz–10 kHz: the 10 Hz … 8 kHz bands,
-as the paper).
+bands that the response's frequency rule covers whole (``band_in_grid``): with the adaptive rule
+every band whose nominal centre lies in [frequency.min_hz, max_hz] (10 Hz … 10 kHz by default;
+the rule extends to the outer band edges 8.9 Hz and 11.2 kHz); with the uniform grid from
+min_hz to max_hz the two end bands are only partly inside, flagged and left out.
 """
 
 from __future__ import annotations
@@ -78,9 +80,11 @@ def modal_power(cross_spectrum: xr.DataArray, resistance: xr.DataArray) -> xr.Da
     return w.expand_dims(component=["total"], axis=-1)
 
 
-def overall_bands(band_upper, max_hz: float, step_hz: float) -> np.ndarray:
-    """Bands in the overall level: upper edge inside the analysis grid (module doc)."""
-    return np.asarray(band_upper) <= max_hz + 0.5 * step_hz
+def overall_bands(response: xr.Dataset) -> np.ndarray:
+    """Bands in the overall level: those the response's frequency rule covers whole
+    (``band_in_grid``; the adaptive rule covers every analysis band, the uniform grid may
+    leave the end bands partly outside)."""
+    return response["band_in_grid"].values.astype(bool)
 
 
 def a_weighted_overall(power_band: xr.DataArray, band_centre, include) -> xr.DataArray:
@@ -132,8 +136,7 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
     power = xr.concat(powers, dim=xr.DataArray(speeds, dims="speed_kmh", name="speed_kmh"))
     power = power.transpose("model", "speed_kmh", "band", "n", "component")
     band_power = power.sum(("n", "component"))
-    include = overall_bands(first["band_upper"].values, frequency_params["max_hz"],
-                            frequency_params["step_hz"])
+    include = overall_bands(first)
     lwa = a_weighted_overall(band_power, centres, include)
     ds = xr.Dataset(coords={
         "model": power["model"].values,
@@ -153,7 +156,8 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
     ds["lwa"] = (lwa.dims, lwa.values, {
         "units": "dB(A) re 1e-12 W", "long_name": "overall A-weighted sound power level"})
     ds["band_in_overall"] = ("band", include.astype(np.int8), {
-        "units": "1", "long_name": "band included in the overall level (upper edge in range)"})
+        "units": "1", "long_name": "band included in the overall level (covered whole by the "
+        "frequency rule)"})
     if REFERENCE_MODEL in ds["model"].values:
         ref = ds.sel(model=REFERENCE_MODEL)
         ds["swl_band_difference"] = (band_power.dims,
@@ -165,8 +169,8 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
                                  f"{REFERENCE_MODEL}"})
     ds.attrs.update(radiation_model=model_kind, air_density=rho0, sound_speed=c0,
                     level_floor_db=LEVEL_FLOOR_DB,
-                    overall="energetic sum of A-weighted bands with upper edge <= "
-                            f"{frequency_params['max_hz']} Hz")
+                    overall="energetic sum of the A-weighted bands that the frequency rule "
+                            "covers whole (band_in_overall)")
     if wheel is not None:
         ds.attrs["wheel"] = wheel
     return ds

@@ -30,16 +30,15 @@ rule response:
     input:
         mobility=f"{RESULTS}/{{wheel}}/mobility/{{speed}}.nc",
         modes=f"{RESULTS}/{{wheel}}/modes.nc",
-        track=f"{RESULTS}/track.nc",
         contact_filter=f"{RESULTS}/contact_filter.nc",
         roughness=f"{RESULTS}/roughness.nc",
-        code=code("interaction", "mobility", "bands", "roughness", "contact", "track"),
+        code=code("interaction"),
     output:
         f"{RESULTS}/{{wheel}}/response/{{speed}}.nc",
     wildcard_constraints:
         speed=r"[0-9]+(\.[0-9]+)?",
     params:
-        config_slice={"frequency": config["frequency"],
+        config_slice={**cfg("frequency", "track", "contact", "material"),
                       "radiation": {"model": config["radiation"].get("model", "efficiency")}},
     cache: True
     log:

@@ -77,8 +77,8 @@ STUDY_STAGES = {
     "roughness": (_slice_keys("roughness", ["roughness"]), []),
     "contact_filter": (["contact", "material", "roughness.wavelength_min_m",
                         "roughness.wavelength_max_m"], []),
-    "response": (["frequency", "radiation.model"],
-                 ["mobility", "modes", "track", "contact_filter", "roughness"]),
+    "response": (["frequency", "track", "contact", "material", "radiation.model"],
+                 ["mobility", "modes", "contact_filter", "roughness"]),
     "swl": (["radiation", "frequency", "study.speeds_kmh"], ["response", "radiation"]),
 }
 STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
@@ -311,7 +311,8 @@ use rule contact_filter as study_contact_filter with:
 # response and swl were written against the response branch before it reached main: if their
 # rules change, studies fall back to the earlier comparisons with a warning (strict=False)
 STUDY_SWL = (_has_rule("response") and _has_rule("swl") and _has_rule("radiation")
-             and _check_params("response", {"config_slice": ["frequency", "radiation"]},
+             and _check_params("response", {"config_slice": ["frequency", "track", "contact",
+                                                             "material", "radiation"]},
                                strict=False)
              and _check_params("swl", {"config_slice": ["radiation", "frequency", "study"]},
                                strict=False))
@@ -333,12 +334,11 @@ if STUDY_SWL:
         input:
             mobility=stage_input("mobility"),
             modes=stage_input("modes"),
-            track=stage_input("track"),
             contact_filter=stage_input("contact_filter"),
             roughness=stage_input("roughness"),
             code=rules.response.input.code,
         params:
-            config_slice=lambda w: {"frequency": variant_cfg(w, "frequency")["frequency"],
+            config_slice=lambda w: {**variant_cfg(w, "frequency", "track", "contact", "material"),
                                     "radiation": {"model": variant_cfg(w, "radiation")[
                                         "radiation"].get("model", "efficiency")}},
         output:

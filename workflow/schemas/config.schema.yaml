@@ -66,7 +66,17 @@ properties:
     properties:
       min_hz: {$ref: "#/$defs/positive", description: lowest analysis frequency (Hz)}
       max_hz: {$ref: "#/$defs/positive", description: highest analysis frequency (Hz)}
-      step_hz: {$ref: "#/$defs/positive", description: narrowband frequency step (Hz)}
+      step_hz: {$ref: "#/$defs/positive", description: "narrowband step (Hz) of the uniform grid (grid: uniform) and of the track dataset"}
+      grid: {enum: [adaptive, uniform], default: adaptive, description: "frequency rule of the response stage: adaptive (pole-aware quadrature) or uniform (bins of step_hz, the paper's method)"}
+      adaptive:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: parameters of the adaptive frequency rule (grid adaptive)
+        properties:
+          points_per_bandwidth: {type: number, minimum: 1, maximum: 64, default: 4, description: "Gauss nodes per half-power bandwidth 2*gamma around every pole"}
+          points_per_decade: {type: number, minimum: 1, maximum: 64, default: 3, description: "Gauss nodes per decade of distance from a pole in its tails"}
+          max_width: {type: number, minimum: 1.0e-4, maximum: 0.25, default: 0.02, description: "widest panel as a fraction of its frequency"}
   material:
     type: object
     additionalProperties: false
