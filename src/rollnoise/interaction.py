@@ -704,7 +704,8 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     poles included) are lumped into a constant;
     each C_k is of rank one (a_k b_kᵀ), so Y(s) = D + Σ λ_k a_k b_kᵀ/(s − λ_k) and its zeros
     are the eigenvalues of Λ − B D⁻¹ A (a state-space realisation). ``newton`` steps of
-    Newton's method on det Y(s) with the full Y_w and Y_t at the root's frequency refine them.
+    Newton's method on det Y(s) with the full Y_w and Y_t continued to first order off the real
+    axis (Y_t(iω + x) ≈ Y_t(iω) + x dY_t/d(iω)) refine them.
     """
     poles, residues = _contact_terms(mob, model)
     inv_mass = mob["rigid_body_inverse_mass"].values.reshape(2, 2).astype(complex)
@@ -752,9 +753,14 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     s = np.concatenate(roots)
 
     def det(z):
+        # Y_t continued off the real axis to first order: Y_t(iω + x) ≈ Y_t(iω) + x dY_t/d(iω)
+        f = np.clip(z.imag / (2 * np.pi), lower, upper)
+        df = 1e-6 * f
+        slope = (track_mobility(f + df) - track_mobility(f - df)) / (2j * np.pi * 2 * df)[
+            :, None, None]
         with np.errstate(divide="ignore", invalid="ignore"):
-            y = _wheel_contact_mobility(z, poles, residues, inv_mass) + track_mobility(
-                np.clip(z.imag / (2 * np.pi), lower, upper))
+            y = (_wheel_contact_mobility(z, poles, residues, inv_mass) + track_mobility(f)
+                 + z.real[:, None, None] * slope)
         return y[:, 0, 0] * y[:, 1, 1] - y[:, 0, 1] * y[:, 1, 0]
 
     s = s[np.isfinite(s)]
@@ -763,7 +769,7 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         value, slope = det(s), (det(s + h) - det(s - h)) / (2 * h)
         good = np.isfinite(value) & np.isfinite(slope) & (slope != 0)
         step = np.where(good, value / np.where(good, slope, 1.0), 0.0)
-        # at most half the damping per step: a root never crosses to the unstable side
-        s = s - np.minimum(np.abs(step), 0.5 * np.abs(s.real) + 1e-3) * np.exp(
-            1j * np.angle(step))
+        new = s - step
+        # a root never crosses to the unstable side: there, halve its damping instead
+        s = np.where(new.real < 0, new, 0.5 * s.real + 1j * new.imag)
     return s[np.isfinite(s) & (s.real < 0)]

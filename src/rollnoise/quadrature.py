@@ -57,8 +57,11 @@ GRIDS = ("adaptive", "uniform")
 DEFAULTS = {"points_per_bandwidth": 4.0, "points_per_decade": 3.0, "max_width": 0.02}
 #: core half-width in units of the pole's half-width γ
 CORE = 1.0
-#: the smallest half-width used (Hz): undamped or rigid-body poles get a finite core
+#: the smallest half-width used (Hz, and 1e-8 of the frequency): undamped or rigid-body poles
+#: get a finite core
 MIN_HALF_WIDTH_HZ = 1e-6
+#: panels narrower than this fraction of their frequency are dropped (rounding of break points)
+MIN_RELATIVE_WIDTH = 1e-9
 #: most Gauss–Legendre nodes in one plain panel (longer cores are split)
 MAX_ORDER = 8
 
@@ -175,7 +178,7 @@ def peaks(poles, merge: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
     lam = np.asarray(poles, dtype=complex).ravel()
     lam = lam[np.isfinite(lam) & (lam.imag > 0)]
     f = lam.imag / (2 * np.pi)
-    g = np.maximum(-lam.real / (2 * np.pi), MIN_HALF_WIDTH_HZ)
+    g = np.maximum(-lam.real / (2 * np.pi), np.maximum(MIN_HALF_WIDTH_HZ, 1e-8 * f))
     order = np.lexsort((g, f))
     f, g = f[order], g[order]
     if f.size < 2:
@@ -233,6 +236,8 @@ SEPARATION = 1.0
 def _refine(a, b, ref, density, f, g, separation: float = SEPARATION, passes: int = 40):
     """Halve panels wider than ``separation`` × (distance to the nearest pole outside the
     panel + its half-width); log panels are halved in log-distance."""
+    if f.size == 0:
+        return a, b, ref, density
     for _ in range(passes):
         left = np.searchsorted(f, a, side="right") - 1            # last pole ≤ a
         right = np.searchsorted(f, b, side="left")                # first pole ≥ b
@@ -273,6 +278,9 @@ def adaptive_quadrature(lower: float, upper: float, poles, breaks=(),
     breaks = np.asarray(breaks, dtype=float).ravel()
     cut = np.unique(np.concatenate([[lower, upper],
                                     breaks[(breaks > lower) & (breaks < upper)]]))
+    # break points computed twice (a band's upper edge and the next one's lower edge) may differ
+    # in the last digits: keep one of each such cluster
+    cut = cut[np.concatenate([[True], np.diff(cut) > MIN_RELATIVE_WIDTH * cut[1:]])]
     a_list, b_list, ref_list, order_list = [], [], [], []
     if f.size == 0:                           # no pole: graded background panels only
         count = max(1, int(np.ceil(np.log(upper / lower) / np.log1p(max_width))))
@@ -321,7 +329,7 @@ def adaptive_quadrature(lower: float, upper: float, poles, breaks=(),
     lo = np.where(offset == 0, a[idx], cut[np.clip(inner - 1, 0, cut.size - 1)])
     hi = np.where(offset == pieces[idx] - 1, b[idx], cut[np.clip(inner, 0, cut.size - 1)])
     a, b, ref, order = lo, hi, ref[idx], order[idx]
-    keep = b > a
+    keep = b - a > MIN_RELATIVE_WIDTH * a
     a, b, ref, order = a[keep], b[keep], ref[keep], order[keep]
     a, b, ref, order = _refine(a, b, ref, order, f, g)
     plain = np.isnan(ref)

@@ -1,0 +1,226 @@
+"""The response stage's frequency quadrature: exactness, Lorentzian peaks, break points,
+coupled poles, and the adaptive rule against a fine uniform grid on the ring model."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rollnoise import bands, quadrature
+from rollnoise import interaction as ia
+from rollnoise import mobility as mb
+from rollnoise import roughness
+from rollnoise.config import ConfigError
+from test_response import DAMPING, N_MAX, _with_outputs
+from ring_modes import ring_modes, ring_parameters
+
+RNG = np.random.default_rng(11)
+LOWER, UPPER = 20.0, 3000.0
+
+
+def _random_poles(count=60, seed=5):
+    rng = np.random.default_rng(seed)
+    f = np.sort(rng.uniform(LOWER * 1.2, UPPER * 0.95, count))
+    zeta = 10.0 ** rng.uniform(-4, -2, count)
+    omega = 2 * np.pi * f
+    return -zeta * omega + 1j * omega * np.sqrt(1 - zeta**2), f, zeta * f
+
+
+def _lorentzian_integral(a, b, f, g):
+    """∫_a^b 1/((x − f)² + g²) dx, analytic."""
+    return (np.arctan((b - f) / g) - np.arctan((a - f) / g)) / g
+
+
+def test_quadrature_integrates_constants_exactly_per_band():
+    poles, _, _ = _random_poles()
+    b = bands.third_octave_bands(25, 2500)
+    breaks = np.concatenate([b["lower"], b["upper"], RNG.uniform(LOWER, UPPER, 17)])
+    rule = quadrature.adaptive_quadrature(b["lower"][0], b["upper"][-1], poles, breaks)
+    assert np.all(np.diff(rule.frequency) > 0) and np.all(rule.weight > 0)
+    widths = rule.band_weights(b["lower"], b["upper"]) @ np.ones(rule.size)
+    np.testing.assert_allclose(widths, b["upper"] - b["lower"], rtol=1e-12)
+    # break points that differ in the last digits (edges computed twice) give no sliver panel
+    twice = np.concatenate([breaks, np.nextafter(breaks, np.inf), breaks * (1 + 3e-16)])
+    again = quadrature.adaptive_quadrature(b["lower"][0], b["upper"][-1], poles, twice)
+    assert np.all(np.isfinite(again.weight)) and np.all(again.weight > 0)
+    np.testing.assert_allclose(again.weight.sum(), b["upper"][-1] - b["lower"][0], rtol=1e-12)
+    # no node on a break point: every node in exactly one band, even for shifted bands
+    for shift in (0.0, 37.3, -512.6):
+        w = rule.band_weights(b["lower"], b["upper"], shift)
+        assert np.all(np.asarray(w.sum(axis=0)).ravel() <= rule.weight * (1 + 1e-12))
+
+
+def _lorentzian_errors(rule, poles, f, g, amplitude, lower, upper):
+    w = rule.band_weights(lower, upper)
+    x = rule.frequency
+    integrand = np.sum(amplitude[None, :] / ((x[:, None] - f[None, :]) ** 2 + g[None, :] ** 2),
+                       axis=1)
+    exact = np.sum(amplitude[None, :] * _lorentzian_integral(lower[:, None], upper[:, None],
+                                                             f[None, :], g[None, :]), axis=1)
+    return np.abs(10 * np.log10((w @ integrand) / exact))
+
+
+def test_quadrature_integrates_lorentzian_peaks_to_0_005_db_and_detects_perturbed_weights():
+    """Sums of sharp Lorentzians (ζ = 1e-4 … 1e-2, amplitudes over six decades) per band, to a
+    quarter of the response stage's 0.02 dB target."""
+    poles, f, g = _random_poles()
+    amplitude = 10.0 ** RNG.uniform(-3, 3, f.size) * g**2
+    b = bands.third_octave_bands(25, 2500)
+    rule = quadrature.adaptive_quadrature(b["lower"][0], b["upper"][-1], poles,
+                                          np.append(b["lower"], b["upper"][-1]))
+    err = _lorentzian_errors(rule, poles, f, g, amplitude, b["lower"], b["upper"])
+    assert err.max() < 0.005, err.max()
+    # the check can fail: weights perturbed by 1 % (smoothly along the axis) are caught
+    bent = quadrature.Quadrature(rule.frequency,
+                                 rule.weight * (1 + 0.01 * np.sin(rule.frequency / 50.0)),
+                                 "adaptive", rule.lower, rule.upper)
+    assert _lorentzian_errors(bent, poles, f, g, amplitude, b["lower"], b["upper"]).max() > 0.005
+    # a uniform grid with as many nodes misses the sharp peaks by far more
+    uniform = quadrature.uniform_grid_quadrature(
+        np.linspace(b["lower"][0], b["upper"][-1], rule.size))
+    worst = _lorentzian_errors(uniform, poles, f, g, amplitude, b["lower"], b["upper"]).max()
+    assert worst > 10 * err.max()
+
+
+def test_quadrature_is_deterministic_and_needs_fewer_nodes_than_the_paper_grid():
+    poles, _, _ = _random_poles()
+    one = quadrature.adaptive_quadrature(LOWER, UPPER, poles, [100.0, 1000.0])
+    two = quadrature.adaptive_quadrature(LOWER, UPPER, poles[::-1].copy(), [1000.0, 100.0])
+    assert np.array_equal(one.frequency, two.frequency)
+    assert np.array_equal(one.weight, two.weight)
+    assert one.size < 0.25 * (UPPER - LOWER) / 0.1
+
+
+def test_roughness_band_density_integrates_to_the_band_mean_square():
+    """The exact roughness density on the adaptive rule: each wavelength band's mean square
+    is recovered whatever the speed (the rule is cut at f = V/λ_edge)."""
+    wl = bands.third_octave_bands(0.002, 0.5, reference=1.0)
+    ms = RNG.uniform(1e-12, 1e-10, wl["lower"].size)
+    for speed_kmh in (80.0, 280.0):
+        v = speed_kmh / 3.6
+        edges = np.append(wl["lower"], wl["upper"][-1])
+        f_lo, f_hi = v / wl["upper"], v / wl["lower"]
+        rule = quadrature.adaptive_quadrature(f_lo.min(), f_hi.max(), [],
+                                              quadrature.roughness_breaks(speed_kmh, edges))
+        g = roughness.band_density(rule.frequency, v, wl["lower"], wl["upper"], ms)
+        per_band = rule.band_weights(f_lo[::-1], f_hi[::-1]) @ g
+        np.testing.assert_allclose(per_band[::-1], ms, rtol=1e-12)
+
+
+def _sdof_mobility(mass, stiffness, damping_ratio):
+    """A one-mode wheel (vertical only) in the mobility dataset layout: receptance
+    1/(m s² + c s + K) = Σ R_j/(s − λ_j), contact mobility s Σ R_j/(s − λ_j)."""
+    c = 2 * damping_ratio * np.sqrt(stiffness * mass)
+    lam = np.roots([mass, c, stiffness])
+    residue = np.array([1.0, -1.0]) / (mass * (lam[0] - lam[1]))
+    contact = np.zeros((1, 1, 2, 2, 2), complex)
+    contact[0, 0, :, 0, 0] = residue
+    return xr.Dataset({
+        "poles": (("model", "n", "pole"), lam[None, None, :]),
+        "contact_residue": (("model", "n", "pole", "direction", "force_direction"), contact),
+        "rigid_body_inverse_mass": (("direction", "force_direction"), np.zeros((2, 2))),
+        "velocity_frequency_offset": (("model", "n"), np.zeros((1, 1))),
+    }, coords={"model": ["nonrotating"], "n": [0], "direction": ["radial", "axial"],
+               "force_direction": ["radial", "axial"]})
+
+
+def test_coupled_poles_of_a_mode_on_a_contact_spring_are_the_stiffened_oscillator():
+    """A mode (m, K, ζ) in series with a contact spring k: the roots of det[Y_w + Y_t] are those
+    of m s² + c s + (K + k) = 0 (the lateral direction is a stiff spring with no root)."""
+    m, big_k, k = 20.0, 20.0 * (2 * np.pi * 1500.0) ** 2, 1.1e9
+    mob = _sdof_mobility(m, big_k, 1e-4)
+
+    def y_track(f):
+        out = np.zeros((np.size(f), 2, 2), complex)
+        out[:, 0, 0] = 2j * np.pi * np.asarray(f) / k
+        out[:, 1, 1] = 1.0
+        return out
+
+    roots = ia.coupled_poles(mob, "nonrotating", y_track, 100.0, 10000.0)
+    c = 2 * 1e-4 * np.sqrt(big_k * m)
+    expected = np.roots([m, c, big_k + k])
+    expected = expected[expected.imag > 0]
+    assert roots.size == 1
+    np.testing.assert_allclose(roots, expected, rtol=1e-9)
+    assert abs(roots[0].imag / (2 * np.pi) - 1500.0) > 300      # 409 Hz from the free mode
+
+
+@pytest.fixture(scope="module")
+def ring():
+    return _with_outputs(ring_modes(ring_parameters(coupling=0.3), n_max=N_MAX))
+
+
+def _track_function(f):
+    """Rail and contact mobility of the ring tests as functions of frequency (a smooth rail,
+    a stiff contact spring and a creep damper)."""
+    w = 2 * np.pi * np.asarray(f, dtype=float)
+    y = np.zeros((w.size, 2, 2), complex)
+    y[:, 0, 0] = 1e-4 / (1 + 1j * w / 2000) * (1 + 0.2j) + 1j * w / 1.1e9
+    y[:, 1, 1] = 2e-4 / (1 + 1j * w / 1000) * (1 + 0.3j) + 1j * w / 0.9e9 + 1 / 1.5e5
+    y[:, 0, 1] = y[:, 1, 0] = 0.2 * np.sqrt((y[:, 0, 0] - 1j * w / 1.1e9)
+                                            * (y[:, 1, 1] - 1j * w / 0.9e9 - 1 / 1.5e5))
+    return y
+
+
+def _ring_response(ring, mob, rule, band_set, speed):
+    wl = bands.third_octave_bands(0.005, 2.0, reference=1.0)
+    ms = 1e-12 * (wl["centre"] / 0.1) ** 2
+    v = speed / 3.6
+    g = (roughness.band_density(rule.frequency, v, wl["lower"], wl["upper"], ms)
+         if rule.kind == "adaptive" else None)
+    y = _track_function(rule.frequency)
+    return ia.response_bands(mob, ring, rule, y, np.zeros_like(y), g, band_set=band_set)
+
+
+@pytest.mark.slow
+def test_quadrature_ring_model_adaptive_equals_fine_uniform_to_0_02_db(ring):
+    """Every model, band contact forces, mean squares per n and component and point values:
+    the adaptive rule (poles + coupled poles) against midpoint bins of 0.01 Hz, in every band
+    within 30 dB of the maximum. A rule with 1 % smoothly perturbed weights fails the check."""
+    speed = 300.0
+    mob = mb.wheel_mobility(ring, speed, models=mb.MODELS, damping=DAMPING)
+    band_set = {k: v[3:-3] for k, v in bands.third_octave_bands(20, 2500).items()}
+    span = (band_set["lower"][0], band_set["upper"][-1])
+    wl = bands.third_octave_bands(0.005, 2.0, reference=1.0)
+    edges = np.append(band_set["lower"], band_set["upper"][-1])
+    offsets = mob["velocity_frequency_offset"].values / (2 * np.pi)
+    breaks = np.concatenate([edges, quadrature.shifted_breaks(edges, offsets),
+                             quadrature.roughness_breaks(speed, np.append(wl["lower"],
+                                                                          wl["upper"][-1]))])
+    extra = [ia.coupled_poles(mob, m, _track_function, *span) for m in mb.MODELS]
+    poles = np.concatenate([mob["poles"].values.ravel(), *extra])
+    rule = quadrature.adaptive_quadrature(*span, poles, breaks)
+    step = 0.01
+    count = int(round((span[1] - span[0]) / step))
+    centres = span[0] + (span[1] - span[0]) / count * (np.arange(count) + 0.5)
+    fine = quadrature.Quadrature(centres, np.full(count, (span[1] - span[0]) / count),
+                                 "adaptive", *span)          # midpoint bins, exact density
+    ref = _ring_response(ring, mob, fine, band_set, speed)
+    names = ("contact_force", "mean_square_velocity", "point_mean_square_velocity")
+
+    def worst(rule_):
+        got = _ring_response(ring, mob, rule_, band_set, speed)
+        out = 0.0
+        for name in names:
+            r = np.moveaxis(ref[name].values, ref[name].dims.index("band"), -1)
+            a = np.moveaxis(got[name].values, got[name].dims.index("band"), -1)
+            keep = 10 * np.log10(r) > 10 * np.log10(r.max(axis=-1, keepdims=True)) - 30
+            out = max(out, np.abs(10 * np.log10(a[keep] / r[keep])).max())
+        return out
+
+    assert rule.size < 0.05 * count
+    assert worst(rule) < 0.02
+    bent = quadrature.Quadrature(rule.frequency,
+                                 rule.weight * (1 + 0.01 * np.sin(rule.frequency / 50.0)),
+                                 "adaptive", rule.lower, rule.upper)
+    assert worst(bent) > 0.02
+
+
+def test_frequency_config_errors_name_the_key():
+    base = {"min_hz": 10.0, "max_hz": 10000.0, "step_hz": 0.1}
+    with pytest.raises(ConfigError, match="frequency.grid"):
+        quadrature.check_frequency({**base, "grid": "log"})
+    with pytest.raises(ConfigError, match="frequency.adaptive.points_per_bandwidth"):
+        quadrature.check_frequency({**base, "adaptive": {"points_per_bandwidth": 0}})
+    with pytest.raises(ConfigError, match="frequency.adaptive.max_width"):
+        quadrature.check_frequency({**base, "adaptive": {"max_width": 2.0}})
+    quadrature.check_frequency(base)
