@@ -84,11 +84,30 @@ contact:
   wheel_transverse_radius: .inf # m, transverse radius of the wheel tread (conical: infinite)
   creep_coefficient_c22: 4.11   # Kalker C22 for nu = 0.3, a/b = 1.28
   filter:
-    method: dprs                # dprs | analytic: which filter the response stage applies
-    lateral_correlation: fully_correlated   # fully_correlated | isotropic
-    correlation_length: null    # m, isotropic only: exponential correlation length
-    grid: 801                   # springs (cells) per patch axis; resolves 0.2 mm wavelengths
-    band_samples: 64            # Gauss-Legendre wavenumbers per band for the band average
+    # Contact filter the response stage applies (rollnoise.contact_filter):
+    #   dprs_2d     Remington & Webb's DPRS rolled over a 2-D roughness with the study's spectrum
+    #               and springs that separate (nonlinear; the paper's method)
+    #   dprs_linear small-roughness limit of a Hertz-pressure-weighted spring bed
+    #   analytic    3(sin q - q cos q)/q^3, q = k a (the dprs_linear fully correlated limit)
+    #   table       a CSV wavelength_m,filter_db (table below)
+    method: dprs_2d
+    table: null                 # CSV for method table, e.g. config/contact_filters/cnossos_eu_920mm_50kN.csv
+    table_extrapolation: constant  # constant (end values held) | none (error outside the table)
+    lateral_correlation: fully_correlated   # dprs_linear: fully_correlated | isotropic
+    correlation_length: null    # m, dprs_linear isotropic only: exponential correlation length
+    grid: 801                   # dprs_linear: springs (cells) per patch axis
+    band_samples: 64            # Gauss-Legendre wavenumbers per band for the linear band averages
+    dprs_2d:
+      # MODEL ASSUMPTION: lateral coherence exp(-alpha |k_x| |dy|) of the roughness component
+      # of wavenumber k_x between lines dy apart (Remington 1987; Remington & Webb 1996)
+      coherence_decay: 0.5      # alpha (1); 0 = fully correlated across the width
+      realisations: 16          # synthetic roughness realisations averaged per grid
+      seed: 1996                # random seed: a fixed seed gives a bit-identical filter
+      levels:                   # grids: spring/roughness spacing and periodic record length (m)
+        - {spacing: 4.0e-5, length: 0.02}   # bands 0.2-2.5 mm
+        - {spacing: 2.5e-4, length: 1.0}    # bands 1-100 mm; longer: small-roughness limit
+      points_per_wavelength: 4  # a grid covers a band if spacing <= lower edge / this
+      cycles_per_record: 8      # ... and the record holds the upper edge this many times
 
 roughness:
   spectrum: iso3095_2013        # iso3095_2013 | file: the combined (or rail) roughness

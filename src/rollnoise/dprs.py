@@ -287,16 +287,15 @@ def linear_filter(wavenumber, bed: WinklerBed, decay: float, chunk: int = 64) ->
     """
     k = np.atleast_1d(np.asarray(wavenumber, dtype=float))
     nominal = bed.nominal
-    x, iy = bed.x[nominal], bed.iy[nominal]
-    line_ids, line_of = np.unique(iy, return_inverse=True)
+    order = np.lexsort((bed.ix[nominal], bed.iy[nominal]))
+    x, iy = bed.x[nominal][order], bed.iy[nominal][order]
+    line_ids, starts = np.unique(iy, return_index=True)
     y = line_ids * bed.spacing
     out = np.empty(k.size)
     for start in range(0, k.size, chunk):
         kk = k[start:start + chunk]
         phase = np.exp(1j * kk[:, None] * x[None, :]) / x.size
-        w = np.zeros((kk.size, line_ids.size), dtype=complex)
-        for j in range(line_ids.size):   # lines are few (< 1000): a sum per line
-            w[:, j] = phase[:, line_of == j].sum(axis=1)
+        w = np.add.reduceat(phase, starts, axis=1)              # W_j per line (k, line)
         gamma = exponential_coherence(kk[:, None, None], y[None, :, None] - y[None, None, :],
                                       decay)
         out[start:start + chunk] = np.einsum("kj,kl,kjl->k", w, w.conj(), gamma).real

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from rollnoise.contact import CNOSSOS_A3_FILTER, creep_mobility
+from rollnoise.contact import creep_mobility
 
 
 def plot_track_mobility(ds: xr.Dataset, speed_kmh: float = 350.0) -> plt.Figure:
@@ -44,25 +44,42 @@ def plot_track_mobility(ds: xr.Dataset, speed_kmh: float = 350.0) -> plt.Figure:
 
 
 def plot_contact_filter(ds: xr.Dataset) -> plt.Figure:
-    """Band-averaged contact filter: DPRS, analytic, and the CNOSSOS comparison curve."""
+    """Band-averaged contact filters of every method in ``contact_filter.nc``: the 2-D nonlinear
+    DPRS, its small-roughness limit, the Hertz-pressure linear DPRS, the analytic filter, a
+    user table if any, and the CNOSSOS-EU comparison curve (920 mm wheel, 50 kN)."""
     wavelength_mm = ds["wavelength_band"].values * 1e3
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.semilogx(wavelength_mm, ds["dprs_db"], "o-", ms=3,
-                label=f"DPRS, linear limit ({ds.attrs['lateral_correlation']})")
-    ax.semilogx(wavelength_mm, ds["analytic_db"], "s--", ms=3,
-                label="analytic 3(sin q − q cos q)/q³")
-    ref_wl = np.array(list(CNOSSOS_A3_FILTER)) * 1e3
-    ax.semilogx(ref_wl, list(CNOSSOS_A3_FILTER.values()), "k^-", ms=4,
-                label="CNOSSOS A3 (920 mm wheel, 50 kN)")
+    method = ds.attrs.get("method", "")
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    alpha = ds.attrs.get("coherence_decay", float("nan"))
+    curves = [
+        ("dprs2d_db", "dprs_2d", f"2-D DPRS, nonlinear (α = {alpha:g}, "
+                                 f"{ds.attrs.get('realisations', '?')} realisations)", "C3", "o-"),
+        ("dprs2d_linear_db", None, "2-D DPRS bed, small-roughness limit", "C1", "--"),
+        ("dprs_linear_db", "dprs_linear",
+         f"linear DPRS, Hertz pressure ({ds.attrs.get('lateral_correlation', '?')})", "C0", "s-"),
+        ("analytic_db", "analytic", "analytic 3(sin q − q cos q)/q³", "C2", ":"),
+        ("table_db", "table", "table", "C4", "d-"),
+    ]
+    for name, key, label, colour, style in curves:
+        if name not in ds:
+            continue
+        applied = key == method
+        ax.semilogx(wavelength_mm, ds[name], style, ms=3, color=colour,
+                    lw=2.2 if applied else 1.2,
+                    label=label + (" — applied" if applied else ""))
+    if "cnossos_db" in ds:
+        ax.semilogx(wavelength_mm, ds["cnossos_db"], "k^", ms=5,
+                    label="CNOSSOS-EU A3 (920 mm wheel, 50 kN)")
     ax.set_xlim(wavelength_mm.min(), min(wavelength_mm.max(), 1000))
-    ax.set_ylim(max(-60, float(np.min(ds["dprs_db"])) - 5), 3)
+    lowest = float(np.nanmin(ds["dprs2d_db"])) if "dprs2d_db" in ds else -60.0
+    ax.set_ylim(max(-80, lowest - 5), 3)
     ax.invert_xaxis()
     ax.set_xlabel("wavelength (mm)")
     ax.set_ylabel("contact filter 10 log10 |H|² (dB)")
     ax.set_title(f"Contact filter, a = {ds.attrs['a'] * 1e3:.2f} mm, b = "
-                 f"{ds.attrs['b'] * 1e3:.2f} mm")
+                 f"{ds.attrs['b'] * 1e3:.2f} mm, P = {ds.attrs['load'] / 1e3:g} kN")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
     return fig
 

@@ -1,6 +1,6 @@
 """Roughness spectra in one-third-octave wavelength bands and their frequency density at a speed.
 
-Levels are dB re 1 µm (band mean square r² = (1e-6 m)² 10^(L/10), PHYSICS.md "Roughness").
+Levels are dB re 1 µm (band mean square r² = (1e-6 m)² 10^(L/10)).
 Wavelength bands are the IEC 61260-1 base-10 bands with reference 1 m
 (:func:`rollnoise.bands.third_octave_bands` with ``reference=1.0``).
 
@@ -26,7 +26,7 @@ from rollnoise.config import ConfigError
 REFERENCE_ROUGHNESS = 1e-6  # m
 EXTRAPOLATIONS = ("constant", "slope", "none")
 
-# ISO 3095:2013 rail roughness limit (PHYSICS.md "Roughness"), wavelength in cm, level dB re 1 µm
+# ISO 3095:2013 rail roughness limit, wavelength in cm, level dB re 1 µm
 ISO3095_2013_WAVELENGTH_CM = (40, 31.5, 25, 20, 16, 12.5, 10, 8, 6.3, 5, 4, 3.15, 2.5, 2, 1.6,
                               1.25, 1, 0.8, 0.63, 0.5, 0.4, 0.315)
 ISO3095_2013_LEVEL_DB = (17.1, 15.0, 13.0, 11.0, 9.0, 7.0, 4.9, 2.9, 0.9, -1.1, -3.2, -5.0, -5.6,
@@ -40,9 +40,10 @@ def iso3095_limit() -> tuple[np.ndarray, np.ndarray]:
     return wavelength, np.asarray(ISO3095_2013_LEVEL_DB[::-1], dtype=float)
 
 
-def read_spectrum_csv(path: str | os.PathLike, key: str = "roughness.file"
-                      ) -> tuple[np.ndarray, np.ndarray]:
-    """Read a CSV with header ``wavelength_m,level_db``; wavelengths strictly increasing, > 0.
+def read_spectrum_csv(path: str | os.PathLike, key: str = "roughness.file",
+                      columns: tuple[str, str] = CSV_COLUMNS) -> tuple[np.ndarray, np.ndarray]:
+    """Read a CSV with header ``wavelength_m,level_db`` (or ``columns``); wavelengths strictly
+    increasing, > 0.
 
     Raises :class:`ConfigError` naming the config key, the file, the row and the column.
     """
@@ -53,23 +54,23 @@ def read_spectrum_csv(path: str | os.PathLike, key: str = "roughness.file"
     except OSError as exc:
         raise ConfigError(f"{where}: cannot read the file ({exc.strerror})") from None
     rows = [row for row in csv.reader(text.splitlines()) if any(cell.strip() for cell in row)]
-    if not rows or tuple(cell.strip() for cell in rows[0]) != CSV_COLUMNS:
-        raise ConfigError(f"{where}: row 1 must be the header '{','.join(CSV_COLUMNS)}'")
+    if not rows or tuple(cell.strip() for cell in rows[0]) != columns:
+        raise ConfigError(f"{where}: row 1 must be the header '{','.join(columns)}'")
     if len(rows) < 3:
         raise ConfigError(f"{where}: needs at least two data rows")
     values = np.empty((len(rows) - 1, 2))
     for r, row in enumerate(rows[1:], start=2):
         if len(row) != 2:
             raise ConfigError(f"{where}: row {r} has {len(row)} cells; expected 2 "
-                              f"({','.join(CSV_COLUMNS)})")
+                              f"({','.join(columns)})")
         for c, cell in enumerate(row):
             try:
                 values[r - 2, c] = float(cell)
             except ValueError:
-                raise ConfigError(f"{where}: row {r}, column {CSV_COLUMNS[c]}: {cell.strip()!r} "
+                raise ConfigError(f"{where}: row {r}, column {columns[c]}: {cell.strip()!r} "
                                   "is not a number") from None
             if not np.isfinite(values[r - 2, c]):
-                raise ConfigError(f"{where}: row {r}, column {CSV_COLUMNS[c]}: {cell.strip()!r} "
+                raise ConfigError(f"{where}: row {r}, column {columns[c]}: {cell.strip()!r} "
                                   "is not finite")
     wavelength, level = values[:, 0], values[:, 1]
     if wavelength[0] <= 0:
@@ -96,14 +97,14 @@ def snap_to_band_centres(log_wavelength):
 
 
 def band_levels(wavelength, level_db, centres, extrapolation: str = "constant",
-                source: str = "roughness") -> np.ndarray:
+                source: str = "roughness", key: str = "roughness.extrapolation") -> np.ndarray:
     """Levels at band-centre wavelengths: linear in dB versus log10 λ, with ``extrapolation``.
 
     Given wavelengths at nominal band labels are first snapped to exact centres
     (:func:`snap_to_band_centres`).
     """
     if extrapolation not in EXTRAPOLATIONS:
-        raise ConfigError(f"{source}: roughness.extrapolation = {extrapolation!r}; use one of "
+        raise ConfigError(f"{source}: {key} = {extrapolation!r}; use one of "
                           f"{EXTRAPOLATIONS}")
     x = snap_to_band_centres(np.log10(np.asarray(wavelength, dtype=float)))
     y = np.asarray(level_db, dtype=float)
@@ -114,7 +115,7 @@ def band_levels(wavelength, level_db, centres, extrapolation: str = "constant",
     if extrapolation == "none" and (np.any(xc < x[0] - tol) or np.any(xc > x[-1] + tol)):
         raise ConfigError(f"{source}: the spectrum covers {10**x[0]:.4g}-{10**x[-1]:.4g} m but "
                           f"bands {10**xc.min():.4g}-{10**xc.max():.4g} m are needed; set "
-                          "roughness.extrapolation to constant or slope, or extend the spectrum")
+                          f"{key} to constant or slope, or extend the spectrum")
     if extrapolation == "slope":
         lo_slope = (y[1] - y[0]) / (x[1] - x[0])
         hi_slope = (y[-1] - y[-2]) / (x[-1] - x[-2])
@@ -129,7 +130,7 @@ def energetic_sum(*levels_db) -> np.ndarray:
 
 
 def band_mean_square(level_db) -> np.ndarray:
-    """Band mean-square roughness r² = (1e-6)² 10^(L/10) (m²), PHYSICS.md "Roughness"."""
+    """Band mean-square roughness r² = (1e-6)² 10^(L/10) (m²)."""
     return REFERENCE_ROUGHNESS**2 * 10.0 ** (np.asarray(level_db, dtype=float) / 10.0)
 
 

@@ -75,8 +75,7 @@ STUDY_STAGES = {
     "mobility": (["study.models", "damping", "wheelset_rigid_body"], ["modes"]),
     "radiation": (_slice_keys("radiation", ["radiation", "harmonics"]), ["mesh", "modes"]),
     "roughness": (_slice_keys("roughness", ["roughness"]), []),
-    "contact_filter": (["contact", "material", "roughness.wavelength_min_m",
-                        "roughness.wavelength_max_m"], []),
+    "contact_filter": (_slice_keys("contact_filter", ["contact", "material"]), ["roughness"]),
     "response": (["frequency", "radiation.model"],
                  ["mobility", "modes", "track", "contact_filter", "roughness"]),
     "swl": (["radiation", "frequency", "study.speeds_kmh"], ["response", "radiation"]),
@@ -289,17 +288,18 @@ use rule roughness as study_roughness with:
         f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/roughness.tsv"
 
 
-_check_params("contact_filter", {"config_slice": ["contact", "material"],
-                                 "wavelength_range": ["wavelength_min_m", "wavelength_max_m"]})
+def _variant_contact_filter_table(w):
+    table = variant_cfg(w, "contact")["contact"]["filter"].get("table")
+    return {"table": table} if table else {}
 
 
 use rule contact_filter as study_contact_filter with:
     input:
+        unpack(_variant_contact_filter_table),
+        roughness=stage_input("roughness"),
         code=rules.contact_filter.input.code,
     params:
-        config_slice=lambda w: variant_cfg(w, "contact", "material"),
-        wavelength_range=lambda w: {k: variant_cfg(w, "roughness")["roughness"][k]
-                                    for k in ("wavelength_min_m", "wavelength_max_m")},
+        config_slice=lambda w: variant_cfg(w, *STUDY_STAGES["contact_filter"][0]),
     output:
         f"{RESULTS}/studies/{{study}}/{{variant}}/contact_filter.nc",
     log:

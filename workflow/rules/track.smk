@@ -23,12 +23,21 @@ rule track:
         "../scripts/track.py"
 
 
+def contact_filter_table(wildcards):
+    """The contact-filter table CSV named in config (an input: editing it reruns the filter)."""
+    table = config["contact"]["filter"].get("table")
+    return {"table": table} if table else {}
+
+
 rule contact_filter:
+    # The 2-D DPRS filter is nonlinear: it depends on the roughness amplitude, so it reads
+    # roughness.nc (a roughness change reruns it; speeds and wheel models never do).
     input:
-        code=code("contact", "bands", "config"),
+        unpack(contact_filter_table),
+        roughness=f"{RESULTS}/roughness.nc",
+        code=code("contact_filter", "config"),
     params:
         config_slice=cfg("contact", "material"),
-        wavelength_range={k: config["roughness"][k] for k in ("wavelength_min_m", "wavelength_max_m")},
     output:
         f"{RESULTS}/contact_filter.nc",
     log:
@@ -88,7 +97,7 @@ rule figure_track_mobility:
 rule figure_contact_filter:
     input:
         contact_filter=f"{RESULTS}/contact_filter.nc",
-        code=code("plots_track", "contact"),
+        code=code("plots_track"),
     output:
         report(f"{RESULTS}/figures/contact_filter.png", caption="../report/contact_filter.rst",
                category="Track"),

@@ -159,13 +159,38 @@ properties:
       filter:
         type: object
         additionalProperties: false
-        required: [method, lateral_correlation, grid]
+        description: contact filter |H|^2 per wavelength band (rollnoise.contact_filter)
+        required: [method, lateral_correlation, grid, dprs_2d]
         properties:
-          method: {enum: [dprs, analytic], description: contact filter applied by the response stage}
-          lateral_correlation: {enum: [fully_correlated, isotropic], description: lateral roughness correlation of the DPRS filter}
-          correlation_length: {type: ["number", "null"], exclusiveMinimum: 0, description: "isotropic correlation length (m)"}
-          grid: {type: integer, minimum: 11, description: "springs (cells) per patch axis (1)"}
-          band_samples: {type: integer, minimum: 8, default: 64, description: "wavenumbers per band for band averages (1)"}
+          method: {enum: [dprs_2d, dprs_linear, analytic, table, dprs], description: "contact filter applied by the response stage: dprs_2d (two-dimensional nonlinear DPRS), dprs_linear (small-roughness limit of a Hertz-pressure-weighted bed), analytic (3(sin q - q cos q)/q^3), table (CSV); the former name dprs is rejected with advice"}
+          table: {type: ["string", "null"], default: null, description: "CSV wavelength_m,filter_db (dB per wavelength) for method table"}
+          table_extrapolation: {enum: [constant, none], default: constant, description: "outside the table's wavelengths: end values held, or an error"}
+          lateral_correlation: {enum: [fully_correlated, isotropic], description: lateral roughness correlation of the dprs_linear filter}
+          correlation_length: {type: ["number", "null"], exclusiveMinimum: 0, description: "dprs_linear isotropic correlation length (m)"}
+          grid: {type: integer, minimum: 11, description: "dprs_linear springs (cells) per patch axis (1)"}
+          band_samples: {type: integer, minimum: 8, default: 64, description: "wavenumbers per band for the linear band averages (1)"}
+          dprs_2d:
+            type: object
+            additionalProperties: false
+            description: two-dimensional nonlinear DPRS (Remington & Webb 1996) on synthetic roughness
+            required: [coherence_decay, realisations, seed, levels]
+            properties:
+              coherence_decay: {type: number, minimum: 0, description: "alpha of the lateral coherence exp(-alpha |k_x| |dy|) (1); 0 = fully correlated"}
+              realisations: {type: integer, minimum: 1, description: "roughness realisations averaged per grid (1)"}
+              seed: {type: integer, minimum: 0, description: "random seed (a fixed seed gives a bit-identical filter)"}
+              levels:
+                type: array
+                minItems: 1
+                description: "grids: spring and roughness spacing (m) and periodic record length (m); each band uses the finest grid that covers it"
+                items:
+                  type: object
+                  additionalProperties: false
+                  required: [spacing, length]
+                  properties:
+                    spacing: {$ref: "#/$defs/positive", description: "spring and roughness grid spacing (m)"}
+                    length: {$ref: "#/$defs/positive", description: "periodic roughness record length (m)"}
+              points_per_wavelength: {type: number, exclusiveMinimum: 0, default: 4, description: "a grid covers a band if its spacing is at most the band's lower-edge wavelength over this (1)"}
+              cycles_per_record: {type: number, exclusiveMinimum: 0, default: 8, description: "a grid covers a band if its record holds the band's upper-edge wavelength this many times (1)"}
   roughness:
     type: object
     additionalProperties: false

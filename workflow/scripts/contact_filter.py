@@ -1,15 +1,26 @@
-"""Rule contact_filter: config contact/material -> contact_filter.nc (rollnoise.contact)."""
+"""Rule contact_filter: config contact/material + roughness.nc -> contact_filter.nc
+(rollnoise.contact_filter)."""
 
 import time
 
 from rollnoise import datasets
-from rollnoise.contact import contact_filter
+from rollnoise.contact_filter import contact_filter_dataset
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 start = time.perf_counter()
 c = sm.params.config_slice
-ds = contact_filter(c["contact"], c["material"], sm.params.wavelength_range)
-datasets.write(ds, sm.output[0], {**c, "wavelength_range": dict(sm.params.wavelength_range)}, [])
 with open(sm.log[0], "w") as log:
-    log.write(f"{ds.sizes['wavelength_band']} wavelength bands, method {ds.attrs['method']}, "
-              f"{ds.attrs['lateral_correlation']}; {time.perf_counter() - start:.2f} s\n")
+    def progress(message):
+        log.write(f"{time.perf_counter() - start:7.2f} s  {message}\n")
+        log.flush()
+
+    ds = contact_filter_dataset(c["contact"], c["material"], datasets.read(sm.input.roughness),
+                                progress=progress)
+    inputs = [sm.input.roughness, *([sm.input.table] if "table" in sm.input.keys() else [])]
+    datasets.write(ds, sm.output[0], c, inputs)
+    log.write(f"{ds.sizes['wavelength_band']} wavelength bands, method {ds.attrs['method']}; "
+              f"linear filters {ds.attrs['seconds_linear']:.2f} s, 2-D DPRS "
+              f"{ds.attrs['seconds_dprs2d']:.2f} s (Newton iterations per grid "
+              f"{ds.attrs['dprs2d_newton_iterations']}, springs {ds.attrs['dprs2d_springs']}, "
+              f"mean share of nominal springs in contact {ds.attrs['dprs2d_contact_fraction']}); "
+              f"total {time.perf_counter() - start:.2f} s\n")

@@ -28,8 +28,15 @@ modes:
 
 contact:
   filter:
-    method: dprs
+    method: dprs_2d
     lateral_correlation: fully_correlated
     correlation_length: null
     grid: 41
     band_samples: 8
+    dprs_2d:
+      coherence_decay: 0.5
+      realisations: 1
+      seed: 1
+      levels:
+        - {spacing: 4.0e-5, length: 0.0128}
+        - {spacing: 5.0e-4, length: 0.128}
