@@ -1,5 +1,6 @@
 """Timings of the track stage: rail + contact mobilities on the full 0.1 Hz grid (budget 1 s)
-and the DPRS contact filter for all wavelength bands (budget 30 s).
+and the contact filter dataset for all wavelength bands, every method including the 2-D
+nonlinear DPRS of the default configuration (budget 60 s).
 
     PYTHONPATH=src python benchmarks/bench_track.py
 """
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import yaml
 
-from rollnoise import bands, contact, track
+from rollnoise import bands, contact, contact_filter, roughness, track
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -32,17 +33,19 @@ def main():
     print(f"rail mobilities (3 variables), {f.size} frequencies: {rail:.3f} s")
     print(f"rail + contact mobilities, {f.size} frequencies: "
           f"{both:.3f} s (budget 1 s, ratio {both / 1.0:.2f})")
-    wavelengths = {k: CONFIG["roughness"][k] for k in ("wavelength_min_m", "wavelength_max_m")}
+    rough = roughness.roughness_spectrum(CONFIG["roughness"])
     for correlation, length in (("fully_correlated", None), ("isotropic", 0.005)):
         params = dict(CONFIG["contact"], filter=dict(
             CONFIG["contact"]["filter"], lateral_correlation=correlation,
             correlation_length=length))
         start = time.perf_counter()
-        ds = contact.contact_filter(params, CONFIG["material"], wavelengths)
+        ds = contact_filter.contact_filter_dataset(params, CONFIG["material"], rough)
         elapsed = time.perf_counter() - start
-        print(f"DPRS filter {correlation}, {ds.sizes['wavelength_band']} bands, grid "
-              f"{params['filter']['grid']}^2: {elapsed:.2f} s (budget 30 s, ratio "
-              f"{elapsed / 30:.3f})")
+        print(f"contact filters ({correlation} linear DPRS, grid {params['filter']['grid']}^2: "
+              f"{ds.attrs['seconds_linear']:.2f} s; 2-D DPRS "
+              f"{ds.attrs['realisations']} realisations: {ds.attrs['seconds_dprs2d']:.2f} s), "
+              f"{ds.sizes['wavelength_band']} bands: {elapsed:.2f} s (budget 60 s, ratio "
+              f"{elapsed / 60:.3f})")
     hertz = contact.wheel_rail_hertz(CONFIG["contact"], CONFIG["material"])
     print(f"Hertz: a = {hertz.a * 1e3:.4f} mm, b = {hertz.b * 1e3:.4f} mm, delta = "
           f"{hertz.approach * 1e6:.3f} um, p0 = {hertz.peak_pressure / 1e9:.4f} GPa, "

@@ -2,8 +2,8 @@
 
 Formulas: Hertz (Johnson, *Contact Mechanics*, 1985, §4.2), Mindlin's tangential stiffness and
 Kalker's creep coefficients (Johnson §7; Thompson, *Railway Noise and Vibration*, 2009, §5.4).
-The contact filter is in :mod:`rollnoise.contact_filter`. Axes: x along the rail (rolling, semi-axis a), y lateral
-(semi-axis b). Time dependence e^{iωt}.
+The contact filter is in :mod:`rollnoise.contact_filter`. Axes: x along the rail (rolling,
+semi-axis a), y lateral (semi-axis b). Time dependence e^{iωt}.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import numpy as np
 import xarray as xr
 
 from rollnoise.config import ConfigError
+
 
 @dataclass(frozen=True)
 class HertzContact:
@@ -52,7 +53,7 @@ def contact_modulus(youngs_modulus: float, poisson_ratio: float) -> float:
 
 def _elliptic_terms(m):
     """K(m), and D(m) = (K − E)/m = R_D(0, 1−m, 1)/3, stable as m → 0 (Carlson)."""
-    import scipy.special    # deferred, as scipy.optimize below (import cost in response jobs)
+    import scipy.special  # deferred, as scipy.optimize below (import cost in response jobs)
 
     return scipy.special.ellipk(m), scipy.special.elliprd(0.0, 1.0 - m, 1.0) / 3.0
 
@@ -74,7 +75,7 @@ def hertz_ellipse(load: float, curvature_rolling: float, curvature_lateral: floa
     A = (p0/E*)(b/(e²a²))(K − E), δ = (p0/E*) b K, P = (2/3)π a b p0; hence
     a³ = 3P D(m)/(2π E* A_small) with D = (K − E)/m.
     """
-    import scipy.optimize   # deferred: the response jobs import this module but not Hertz
+    import scipy.optimize  # deferred: the response jobs import this module but not Hertz
 
     small, large = sorted((curvature_rolling, curvature_lateral))
     ratio = large / small
@@ -113,7 +114,7 @@ def shear_modulus(material: Mapping) -> float:
 
 
 def lateral_contact_stiffness(hertz: HertzContact, material: Mapping) -> float:
-    """Tangential (Mindlin, full stick) spring k_t = 4G√(ab)/(2−ν) (N/m) (Mindlin 1949, full stick)."""
+    """Tangential spring k_t = 4G√(ab)/(2−ν) (N/m) (Mindlin 1949, full stick)."""
     return 4.0 * shear_modulus(material) * np.sqrt(hertz.a * hertz.b) / (
         2.0 - material["poisson_ratio"])
 

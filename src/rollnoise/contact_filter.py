@@ -12,7 +12,8 @@ Methods (config ``contact.filter.method``):
     (:func:`dprs_filter`), fully correlated across the width or isotropic
     (``lateral_correlation``); with full correlation it is the ``analytic`` filter.
 ``analytic``
-    The Hertz-pressure-weighted line average 3(sin q − q cos q)/q³, q = ka (:func:`analytic_filter`).
+    The Hertz-pressure-weighted line average 3(sin q − q cos q)/q³, q = ka
+    (:func:`analytic_filter`).
 ``table``
     A user CSV ``wavelength_m,filter_db`` (``contact.filter.table``), linear in dB versus
     log10 λ between rows, ``table_extrapolation`` outside. The CNOSSOS-EU curve for a 920 mm wheel
@@ -43,7 +44,8 @@ TABLE_EXTRAPOLATIONS = ("constant", "none")
 # CNOSSOS-EU contact filter A3 for a 920 mm wheel at 50 kN, dB per one-third-octave wavelength
 # band (Commission Directive (EU) 2015/996, Annex, railway source data: contact filter A3,i,
 # column "920 mm, 50 kN"; method: Kephalopoulos et al., CNOSSOS-EU, JRC Reference Report
-# EUR 25379 EN, 2012): wavelength (m) -> dB. The same values ship as config/contact_filters/cnossos_eu_920mm_50kN.csv.
+# EUR 25379 EN, 2012): wavelength (m) -> dB. The same values ship as
+# config/contact_filters/cnossos_eu_920mm_50kN.csv.
 CNOSSOS_A3_FILTER = {
     0.08: -0.3, 0.063: -0.6, 0.05: -1.1, 0.04: -1.3, 0.0315: -3.5, 0.025: -5.3, 0.02: -8.0,
     0.016: -12.0, 0.0125: -16.8, 0.01: -17.7, 0.008: -18.0, 0.0063: -21.5, 0.005: -21.8,

@@ -201,7 +201,8 @@ def rolling_equivalent_roughness(field: np.ndarray, bed: WinklerBed, line_offset
         w = c[:, nominal].mean(axis=1) - bed.approach
         c -= bed.gap[None, :]
         d = np.empty_like(c)
-        for it in range(1, max_iterations + 1):
+        it = 0
+        for it in range(1, max_iterations + 1):  # noqa: B007 (count kept after the loop)
             np.subtract(c, w[:, None], out=d)
             np.maximum(d, 0.0, out=d)
             force = d.sum(axis=1)
@@ -211,8 +212,9 @@ def rolling_equivalent_roughness(field: np.ndarray, bed: WinklerBed, line_offset
             if np.max(np.abs(residual)) <= tolerance * target:
                 break
         else:
+            worst = np.max(np.abs(residual)) / target
             raise RuntimeError(f"DPRS constant-load solve did not converge in {max_iterations} "
-                               f"iterations (relative residual {np.max(np.abs(residual)) / target:.2e})")
+                               f"iterations (relative residual {worst:.2e})")
         iterations = max(iterations, it)
         contact += np.count_nonzero(d[:, nominal], axis=1).sum() / n_nominal
         equivalent[p] = w + bed.approach
@@ -330,6 +332,19 @@ def level_coverage(levels: Sequence[Level], lower, upper, points_per_wavelength:
     return chosen
 
 
+def ratio_standard_error_db(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
+    """Standard error (dB) of the ratio of sums R = Σ_r A_r / Σ_r B_r over N realisations
+    (rows), delta method: se² = N/(N − 1) Σ_r (A_r − R B_r)² / (Σ_r B_r)²; NaN for N = 1."""
+    n = numerator.shape[0]
+    total = denominator.sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = numerator.sum(axis=0) / total
+        if n < 2:
+            return np.full(ratio.shape, np.nan)
+        variance = n / (n - 1) * ((numerator - ratio * denominator) ** 2).sum(axis=0) / total**2
+        return 10.0 / np.log(10.0) * np.sqrt(variance) / ratio
+
+
 @dataclass
 class DprsResult:
     """Band filter |H|² of the 2-D nonlinear DPRS and its diagnostics (per band, per level)."""
@@ -338,6 +353,7 @@ class DprsResult:
     level: np.ndarray                  # (band,) level index, −1 none
     level_filter: np.ndarray           # (level, band) every level's estimate (NaN if uncovered)
     running: np.ndarray                # (level, realisation, band) estimate after r+1 realisations
+    standard_error_db: np.ndarray      # (level, band) standard error of level_filter (dB)
     iterations: list[int]
     contact_fraction: list[float]
     springs: list[int]
@@ -369,6 +385,7 @@ def dprs_2d_filter(a: float, b: float, approach: float, load: float, lower, uppe
     coverage = level_coverage(levels, lower, upper, points_per_wavelength, cycles_per_record)
     level_filter = np.full((len(levels), lower.size), np.nan)
     running = np.full((len(levels), realisations, lower.size), np.nan)
+    error_db = np.full((len(levels), lower.size), np.nan)
     iterations, contact, springs, seconds = [], [], [], []
     for li, lv in enumerate(levels):
         start = time.perf_counter()
@@ -376,6 +393,7 @@ def dprs_2d_filter(a: float, b: float, approach: float, load: float, lower, uppe
             upper * cycles_per_record <= lv.points * lv.spacing)
         e_eq = np.zeros(lower.size)
         e_0 = np.zeros(lower.size)
+        per_eq, per_0 = [], []
         its, frac, n_springs = 0, 0.0, 0
         for r in range(realisations):
             rng = np.random.default_rng([seed, li, r])
@@ -399,8 +417,10 @@ def dprs_2d_filter(a: float, b: float, approach: float, load: float, lower, uppe
                 if needed <= margin:
                     break
                 margin = 1.5 * needed
-            e_eq += band_energy(solved.equivalent, lv.spacing, k_lo, k_hi)
-            e_0 += band_energy(field[:, half], lv.spacing, k_lo, k_hi)
+            per_eq.append(band_energy(solved.equivalent, lv.spacing, k_lo, k_hi))
+            per_0.append(band_energy(field[:, half], lv.spacing, k_lo, k_hi))
+            e_eq += per_eq[-1]
+            e_0 += per_0[-1]
             running[li, r] = np.where(cover, e_eq / np.where(e_0 > 0, e_0, np.nan), np.nan)
             its = max(its, solved.iterations)
             frac += solved.contact_fraction / realisations
@@ -411,6 +431,8 @@ def dprs_2d_filter(a: float, b: float, approach: float, load: float, lower, uppe
                          f"{bed.gap.size} springs, {solved.iterations} Newton iterations, "
                          f"{time.perf_counter() - start:.1f} s")
         level_filter[li] = running[li, -1]
+        error_db[li] = np.where(cover, ratio_standard_error_db(np.array(per_eq),
+                                                               np.array(per_0)), np.nan)
         iterations.append(its)
         contact.append(frac)
         springs.append(n_springs)
@@ -419,6 +441,7 @@ def dprs_2d_filter(a: float, b: float, approach: float, load: float, lower, uppe
     has = coverage >= 0
     chosen[has] = level_filter[coverage[has], np.flatnonzero(has)]
     return DprsResult(filter=chosen, level=coverage, level_filter=level_filter, running=running,
+                      standard_error_db=error_db,
                       iterations=iterations, contact_fraction=contact, springs=springs,
                       seconds=seconds)
 
