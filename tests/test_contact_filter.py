@@ -242,7 +242,7 @@ def test_contact_filter_2d_against_cnossos_is_closer_than_linear(cnossos_case):
                                                              rms("dprs_linear_db"))
 
 
-@pytest.mark.xfail(strict=True, reason="measured rms 5.0 dB, max 14 dB (2 mm) over 2-100 mm: "
+@pytest.mark.xfail(strict=True, reason="measured rms 5.5 dB, max 14.0 dB (2 mm) over 2-80 mm: "
                    "the published DPRS with the ISO 3095 roughness attenuates 6-14 dB more "
                    "than the CNOSSOS-EU curve below 5 mm (docs/validation.md)")
 def test_contact_filter_2d_matches_cnossos_within_3db_rms_6db_max(cnossos_case):

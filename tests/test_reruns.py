@@ -59,9 +59,11 @@ def test_roughness_change_schedules_no_wheel_stage(repo):
     rules = _rules(jobs)
     assert "roughness" in rules
     assert not rules & WHEEL_STAGES, rules
-    assert not rules & {"track", "contact_filter", "table_track"}, rules
+    assert not rules & {"track", "table_track"}, rules
+    # the two-dimensional DPRS filter is nonlinear in the roughness: it is recomputed
+    assert "contact_filter" in rules, rules
     # everything scheduled is the roughness itself or downstream of it
-    allowed = {"roughness", "response"} | SWL_AGGREGATES
+    allowed = {"roughness", "contact_filter", "response"} | SWL_AGGREGATES
     assert all(j.rule in allowed or _is_figure(j) or "/tables/" in j.output[0] for j in jobs)
 
 
