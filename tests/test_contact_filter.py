@@ -346,8 +346,10 @@ def test_contact_filter_bad_table_names_file_key_and_row(tmp_path):
     bad.write_text("lambda,db\n0.01,-10\n0.02,-5\n")
     with pytest.raises(ConfigError, match="row 1 must be the header 'wavelength_m,filter_db'"):
         cf.check_contact_filter(params, "c.yaml")
-    with pytest.raises(ConfigError, match="cannot read the file"):
-        cf.check_contact_filter(_small_params(method="table", table=str(tmp_path / "no.csv")))
+    with pytest.raises(ConfigError, match=r"c.yaml: contact.filter.table = .*no.csv: cannot "
+                                          "read the file"):
+        cf.check_contact_filter(_small_params(method="table", table=str(tmp_path / "no.csv")),
+                                "c.yaml")
     with pytest.raises(ConfigError, match="c.yaml: contact.filter.table is null"):
         cf.check_contact_filter(_small_params(method="table", table=None), "c.yaml")
     bad.write_text("wavelength_m,filter_db\n0.01,-10\n0.02,-5\n")

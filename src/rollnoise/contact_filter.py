@@ -93,7 +93,11 @@ def check_contact_filter(params: Mapping, source: str = "config",
             raise ConfigError(f"{source}: contact.filter.table is null but method is 'table'; "
                               "give a CSV path (wavelength_m, filter_db), e.g. "
                               "config/contact_filters/cnossos_eu_920mm_50kN.csv")
-        read_filter_table(Path(root) / filt["table"], filt["table"])
+        try:
+            read_filter_table(Path(root) / filt["table"])
+        except ConfigError as exc:
+            raise ConfigError(f"{source}: {exc} (contact.filter.table: a CSV with header "
+                              f"{','.join(TABLE_COLUMNS)})") from None
     d2 = filt.get("dprs_2d", {})
     where = f"{source}: contact.filter.dprs_2d"
     decay = d2.get("coherence_decay")
@@ -137,7 +141,7 @@ def check_dprs_coverage(params: Mapping, wavelength_range: Mapping, source: str 
 
 # ------------------------------------------------------------------------------ table method
 
-def read_filter_table(path: str | Path, key_value: str | None = None):
+def read_filter_table(path: str | Path):
     """Read a contact-filter CSV (header ``wavelength_m,filter_db``; wavelengths increasing).
 
     One :class:`ConfigError` naming ``contact.filter.table``, the file, row and column."""
