@@ -20,8 +20,17 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 
-from rollnoise import (bands, config, contact, datasets, interaction, mobility,  # noqa: E402
-                       rotation, roughness, track)
+from rollnoise import (  # noqa: E402
+    bands,
+    config,
+    contact,
+    datasets,
+    interaction,
+    mobility,
+    rotation,
+    roughness,
+    track,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,13 +5,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from rollnoise import bands, quadrature
+from ring_modes import ring_modes, ring_parameters
+from rollnoise import bands, quadrature, roughness
 from rollnoise import interaction as ia
 from rollnoise import mobility as mb
-from rollnoise import roughness
 from rollnoise.config import ConfigError
 from test_response import DAMPING, N_MAX, _with_outputs
-from ring_modes import ring_modes, ring_parameters
 
 RNG = np.random.default_rng(11)
 LOWER, UPPER = 20.0, 3000.0

@@ -79,9 +79,9 @@ def test_studies_recompute_only_what_variants_change(tiny_study):
         by_rule.setdefault(j.rule, []).append(j)
     assert all(j.rule.startswith("study_") or j.rule == "studies" for j in jobs), \
         sorted(by_rule)
-    # pad stiffness: only the track per variant; web thickness: wheel stages of 'thin' only
-    assert {j.wildcards["study"] for j in by_rule["study_track"]} == {"pad_stiffness"}
-    assert len(by_rule["study_track"]) == 2
+    # pad stiffness: only the responses (which evaluate the track themselves) and what follows;
+    # web thickness: wheel stages of 'thin' only
+    assert "study_track" not in by_rule, by_rule["study_track"]
     for rule in ("study_profile", "study_mesh", "study_matrices", "study_modes"):
         assert [(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule[rule]] == \
             [("web_thickness", "thin")], rule

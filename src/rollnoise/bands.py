@@ -10,7 +10,6 @@ series (1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8) times a power of ten.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 OCTAVE_RATIO = 10.0 ** (3.0 / 10.0)
 NOMINAL_MANTISSAS = np.array([1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0])
@@ -82,7 +81,7 @@ def _uniform_step(frequency: np.ndarray) -> float:
     return step
 
 
-def band_weights(frequency, lower, upper) -> sp.csr_matrix:
+def band_weights(frequency, lower, upper):
     """Sparse matrix W (band, bin): W[b, i] = length of bin i inside band b (Hz).
 
     Bin i of a uniform grid with step Δf is [f_i − Δf/2, f_i + Δf/2]; the density is taken as
@@ -105,6 +104,8 @@ def band_weights(frequency, lower, upper) -> sp.csr_matrix:
     bin_lo = first + step * cols
     overlap = (np.minimum(bin_lo + step, upper[rows]) - np.maximum(bin_lo, lower[rows]))
     keep = overlap > 0
+    import scipy.sparse as sp   # deferred: the adaptive response jobs do not need scipy
+
     return sp.csr_matrix((overlap[keep], (rows[keep], cols[keep])),
                          shape=(lower.size, frequency.size))
 

@@ -56,7 +56,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 import xarray as xr
 
 from rollnoise import bands, mobility, quadrature, roughness
@@ -484,22 +483,31 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     projection, surface_weights = _projections(out, n_abs)
     inv_mass = mob["rigid_body_inverse_mass"].values.reshape(4)
     index = {m: i for i, m in enumerate(models)}
-    plain = quad.band_weights(lower, upper).tocsc()
+    if quad.kind == "uniform":       # sparse over the whole grid once, sliced per chunk
+        whole = {0.0: quad.band_weights(lower, upper).tocsc()}
+
+        def band_matrix(shift, sl):
+            if shift not in whole:
+                whole[shift] = quad.band_weights(lower, upper, shift).tocsc()
+            return whole[shift][:, sl].tocsr()
+    else:                            # dense per chunk (one band per node)
+        def band_matrix(shift, sl):
+            return quad.band_weights(lower, upper, shift, sl)
     for group in _model_groups(mob, models):
         kern = _group_kernel(mob, group[0], signed, n_abs, projection, surface_weights,
                              keep_modal)
         offsets = {m: mob["velocity_frequency_offset"].sel(model=m).sel(n=signed).values
                    for m in group}
-        # shifted band weights (rotating-frame models) once per signed n over all nodes
-        shifted = {m: [quad.band_weights(lower, upper, o / (2 * np.pi)).tocsc()
-                       for o in offsets[m]] for m in group if np.any(offsets[m] != 0)}
+        # shifted band assignment (rotating-frame models): the shift of each signed n (Hz)
+        shifted = {m: [o / (2 * np.pi) for o in offsets[m]] for m in group
+                   if np.any(offsets[m] != 0)}
         rows = int(max(64, min(chunk, max_elements // kern.left.shape[1])))
         for start in range(0, nf, rows):
             sl = slice(start, min(start + rows, nf))
             f = frequency[sl]
             iw = 2j * np.pi * f
             g = density[sl]
-            w0 = plain[:, sl].tocsr()
+            w0 = band_matrix(0.0, sl)
             # P = 1/(iω − λ) of the distinct poles, or 1/((iω − λ)(iω − λ')) of pole pairs
             kernel = np.subtract(iw[:, None], kern.poles[None, :])
             if kern.partner is not None and kern.partner_scale is None:
@@ -536,12 +544,13 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                     for k, n in enumerate(signed):
                         scale = ((omega + offsets[m][k]) / omega) ** 2
                         pw = power[kern.term_of[k]] * scale[:, None]
-                        per = shifted[m][k][:, sl] @ np.concatenate([pw * g[:, None], pw], axis=1)
+                        per = band_matrix(shifted[m][k], sl) @ np.concatenate(
+                            [pw * g[:, None], pw], axis=1)
                         j = n_abs.index(abs(n))
                         ms[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., :2]
                         point[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., 2:]
                 if keep_modal:
-                    weights = ([w[:, sl].tocsr() for w in shifted[m]] if m in shifted
+                    weights = ([band_matrix(w, sl) for w in shifted[m]] if m in shifted
                                else [w0] * len(signed))
                     _accumulate_modal(modal[i], kern, h, signed, n_abs, g, f, weights,
                                       offsets[m], coherent)
@@ -553,14 +562,20 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     return ds
 
 
-def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w: sp.csr_matrix):
-    """target[b] += Σ_f w[b, f] g_f h_f h_fᴴ (band cross-spectral matrices, mode × mode)."""
+def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w):
+    """target[b] += Σ_f w[b, f] g_f h_f h_fᴴ (band cross-spectral matrices, mode × mode);
+    ``w`` (band, node): a dense array or a scipy.sparse CSR matrix."""
+    dense = isinstance(w, np.ndarray)
     for b in range(w.shape[0]):
-        lo, hi = w.indptr[b], w.indptr[b + 1]
-        if hi == lo:
+        if dense:
+            cols = np.flatnonzero(w[b])
+            data = w[b, cols]
+        else:
+            lo, hi = w.indptr[b], w.indptr[b + 1]
+            cols, data = w.indices[lo:hi], w.data[lo:hi]
+        if cols.size == 0:
             continue
-        cols = w.indices[lo:hi]
-        a = h[cols] * np.sqrt(w.data[lo:hi] * g[cols])[:, None]
+        a = h[cols] * np.sqrt(data * g[cols])[:, None]
         target[b] += a.T @ a.conj()
 
 

@@ -45,10 +45,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
-import scipy.sparse as sp
 
 from rollnoise import bands
 
@@ -85,10 +84,13 @@ class Quadrature:
     def size(self) -> int:
         return int(self.frequency.size)
 
-    def band_weights(self, lower, upper, shift_hz: float = 0.0) -> sp.csr_matrix:
-        """Sparse W (band, node): ``W @ g`` integrates a density g (at the nodes) over every
-        band [lower, upper] after moving each node to |f + shift| (negative frequencies fold
-        onto |f|, as the rotating-frame assignment needs)."""
+    def band_weights(self, lower, upper, shift_hz: float = 0.0, nodes: slice = slice(None)):
+        """W (band, node) for the nodes ``nodes``: ``W @ g`` integrates a density g (at those
+        nodes) over every band [lower, upper] after moving each node to |f + shift| (negative
+        frequencies fold onto |f|, as the rotating-frame assignment needs).
+
+        Adaptive rule: a dense array (each node lies in at most one band; a chunk's block is
+        small). Uniform grid: a scipy.sparse CSR matrix (bins straddling an edge are split)."""
         lower = np.atleast_1d(np.asarray(lower, dtype=float))
         upper = np.atleast_1d(np.asarray(upper, dtype=float))
         if self.kind == "uniform":
@@ -96,14 +98,16 @@ class Quadrature:
             w = bands.band_weights(shifted, lower, upper)
             if shifted[0] - 0.5 * self.step < 0:
                 w = w + bands.band_weights(shifted, -upper, -lower)
-            return w.tocsr()
-        moved = np.abs(self.frequency + shift_hz)
+            return w.tocsr()[:, nodes]
+        moved = np.abs(self.frequency[nodes] + shift_hz)
+        weight = self.weight[nodes]
         band = np.searchsorted(upper, moved, side="left")
-        inside = (band < lower.size)
+        inside = band < lower.size
         inside[inside] &= moved[inside] > lower[band[inside]]
+        out = np.zeros((lower.size, moved.size))
         cols = np.flatnonzero(inside)
-        return sp.csr_matrix((self.weight[cols], (band[cols], cols)),
-                             shape=(lower.size, self.size))
+        out[band[cols], cols] = weight[cols]
+        return out
 
     def bands_covered(self, lower, upper) -> np.ndarray:
         """Whether each band lies wholly inside the integration range."""
@@ -162,7 +166,7 @@ def uniform_grid_quadrature(grid) -> Quadrature:
                       grid[-1] + 0.5 * step, step)
 
 
-@lru_cache(maxsize=None)
+@cache
 def gauss_legendre(order: int) -> tuple[np.ndarray, np.ndarray]:
     """Gauss–Legendre nodes and weights on [−1, 1] (read-only arrays)."""
     x, w = np.polynomial.legendre.leggauss(int(order))

@@ -376,7 +376,7 @@ def track_branches(vectors: np.ndarray, reference: np.ndarray) -> np.ndarray:
     ``reference``) by the assignment maximising the total modal assurance criterion, so branches
     follow eigenvector continuity, not sort order. Returns indices (speed, branch).
     """
-    import scipy.optimize   # deferred: costs ~0.5 s of import in every mobility job
+    import scipy.optimize  # deferred: costs ~0.5 s of import in every mobility job
 
     order = np.empty(vectors.shape[:2], dtype=int)
     previous = reference
@@ -523,7 +523,7 @@ def critical_angular_speeds(system: ModalSystem) -> tuple[np.ndarray, np.ndarray
     outer = scale[:, None] * scale[None, :]
     stiffness = system.stiffness / outer
     load = (system.centrifugal - system.geometric_stiffness) / outer
-    import scipy.linalg     # deferred (import cost in the mobility jobs)
+    import scipy.linalg  # deferred (import cost in the mobility jobs)
 
     alpha_beta, vectors = scipy.linalg.eig(stiffness, load, homogeneous_eigvals=True)
     alpha, beta = alpha_beta
