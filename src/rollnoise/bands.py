@@ -104,7 +104,7 @@ def band_weights(frequency, lower, upper):
     bin_lo = first + step * cols
     overlap = (np.minimum(bin_lo + step, upper[rows]) - np.maximum(bin_lo, lower[rows]))
     keep = overlap > 0
-    import scipy.sparse as sp   # deferred: the adaptive response jobs do not need scipy
+    import scipy.sparse as sp  # deferred: the adaptive response jobs do not need scipy
 
     return sp.csr_matrix((overlap[keep], (rows[keep], cols[keep])),
                          shape=(lower.size, frequency.size))
