@@ -40,7 +40,7 @@ def main():
     speed = float(sys.argv[2]) if len(sys.argv) > 2 else 350.0
     cfg = config.load_yaml(ROOT / "config/config.yaml")
     modes = datasets.read(modes_path, drop=["boundary_shape"])
-    grid = bands.frequency_grid(**cfg["frequency"])
+    grid = bands.frequency_grid(*(cfg["frequency"][k] for k in ("min_hz", "max_hz", "step_hz")))
     mob = mobility.wheel_mobility(modes, speed, damping=cfg["damping"],
                                   rigid_body={k: v for k, v in cfg["wheelset_rigid_body"].items()
                                               if k != "apply_to"})

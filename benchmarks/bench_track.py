@@ -26,7 +26,7 @@ def best_of(function, repeat=3):
 
 
 def main():
-    f = bands.frequency_grid(**CONFIG["frequency"])
+    f = bands.frequency_grid(*(CONFIG["frequency"][k] for k in ("min_hz", "max_hz", "step_hz")))
     rail = best_of(lambda: track.rail_mobility(f, CONFIG["track"]))
     both = best_of(lambda: track.track_dataset(f, CONFIG["track"], CONFIG["contact"],
                                                CONFIG["material"]))
@@ -39,11 +39,13 @@ def main():
             CONFIG["contact"]["filter"], lateral_correlation=correlation,
             correlation_length=length))
         start = time.perf_counter()
-        ds = contact_filter.contact_filter_dataset(params, CONFIG["material"], rough)
+        seconds = {}
+        ds = contact_filter.contact_filter_dataset(params, CONFIG["material"], rough,
+                                                   timings=seconds)
         elapsed = time.perf_counter() - start
         print(f"contact filters ({correlation} linear DPRS, grid {params['filter']['grid']}^2: "
-              f"{ds.attrs['seconds_linear']:.2f} s; 2-D DPRS "
-              f"{ds.attrs['realisations']} realisations: {ds.attrs['seconds_dprs2d']:.2f} s), "
+              f"{seconds['linear']:.2f} s; 2-D DPRS "
+              f"{ds.attrs['realisations']} realisations: {seconds['dprs_2d']:.2f} s), "
               f"{ds.sizes['wavelength_band']} bands: {elapsed:.2f} s (budget 60 s, ratio "
               f"{elapsed / 60:.3f})")
     hertz = contact.wheel_rail_hertz(CONFIG["contact"], CONFIG["material"])

@@ -26,15 +26,16 @@ ROUGH = roughness.roughness_spectrum(CONFIG["roughness"])
 CASE = dict(CONFIG["contact"], wheel_rolling_radius=cf.CNOSSOS_WHEEL_RADIUS, load=cf.CNOSSOS_LOAD)
 
 
-def dataset(params, rough=ROUGH, **dprs_changes):
+def dataset(params, rough=ROUGH, timings=None, **dprs_changes):
     params = copy.deepcopy(params)
     params["filter"]["dprs_2d"].update(dprs_changes)
-    return cf.contact_filter_dataset(params, CONFIG["material"], rough)
+    return cf.contact_filter_dataset(params, CONFIG["material"], rough, timings=timings)
 
 
 def main():
     start = time.perf_counter()
-    base = dataset(CASE)
+    base_seconds = {}
+    base = dataset(CASE, timings=base_seconds)
     elapsed = time.perf_counter() - start
     louder = ROUGH.copy()
     louder["mean_square"] = ROUGH["mean_square"] * 10.0
@@ -64,7 +65,7 @@ def main():
           f"approach {base.attrs['approach'] * 1e6:.2f} um; share of nominal springs in "
           f"contact per grid {base.attrs['dprs2d_contact_fraction']}")
     print(f"default dataset (all methods, {base.attrs['realisations']} realisations): "
-          f"{elapsed:.1f} s, 2-D DPRS {base.attrs['seconds_dprs2d']:.1f} s")
+          f"{elapsed:.1f} s, 2-D DPRS {base_seconds['dprs_2d']:.1f} s")
     # convergence on the coarse grid (bands 2-100 mm), 16 realisations each
     h = contact.wheel_rail_hertz(CASE, CONFIG["material"])
     wl = ROUGH

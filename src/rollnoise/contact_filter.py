@@ -308,8 +308,12 @@ def dprs_2d_band_filter(hertz: HertzContact, wl: Mapping, mean_square, params: M
 
 def contact_filter_dataset(params: Mapping, material: Mapping, roughness_ds: xr.Dataset,
                            source: str = "config", root: str | Path = ".",
-                           progress: Callable[[str], None] | None = None) -> xr.Dataset:
+                           progress: Callable[[str], None] | None = None,
+                           timings: dict | None = None) -> xr.Dataset:
     """Contact filters of every method per wavelength band of ``roughness.nc`` (dB), as a Dataset.
+
+    ``timings``, if given, receives the seconds spent (keys ``linear``, ``dprs_2d``,
+    ``dprs_2d_level{i}``); they are not stored, so a rerun writes a bit-identical dataset.
 
     ``params`` is config ``contact``; the bands and, for ``dprs_2d``, the band mean squares
     (the filter is nonlinear: it depends on the roughness amplitude) come from ``roughness_ds``.
@@ -324,7 +328,7 @@ def contact_filter_dataset(params: Mapping, material: Mapping, roughness_ds: xr.
           "lower": roughness_ds["wavelength_lower"].values,
           "upper": roughness_ds["wavelength_upper"].values}
     samples = filt.get("band_samples", 64)
-    timings = {}
+    timings = {} if timings is None else timings
 
     start = time.perf_counter()
     linear_pressure = band_filter(
@@ -395,8 +399,8 @@ def contact_filter_dataset(params: Mapping, material: Mapping, roughness_ds: xr.
         "realisation": ("realisation", np.arange(1, int(d2["realisations"]) + 1), {
             "units": "1", "long_name": "number of realisations averaged"}),
     })
-    d2_seconds = dict(zip([f"dprs2d_seconds_level{i}" for i in range(len(levels))],
-                          result.seconds, strict=True))
+    timings.update(zip([f"dprs_2d_level{i}" for i in range(len(levels))], result.seconds,
+                       strict=True))
     return xr.Dataset(data, coords=coords, attrs={
         "method": filt["method"], "lateral_correlation": filt["lateral_correlation"],
         "coherence_decay": float(d2["coherence_decay"]),
@@ -406,6 +410,4 @@ def contact_filter_dataset(params: Mapping, material: Mapping, roughness_ds: xr.
         "dprs2d_newton_iterations": ",".join(map(str, result.iterations)),
         "dprs2d_contact_fraction": ",".join(f"{c:.6f}" for c in result.contact_fraction),
         "dprs2d_springs": ",".join(map(str, result.springs)),
-        "seconds_linear": timings["linear"], "seconds_dprs2d": timings["dprs_2d"],
-        **d2_seconds,
     })

@@ -42,6 +42,15 @@ def _table(header, rows):
     return "\n".join(lines)
 
 
+def _overall_bands(study) -> str:
+    """' (the 10 Hz … 10000 Hz bands)' from band_in_overall, or '' without it."""
+    if "band_in_overall" not in study:
+        return ""
+    inside = study["band"].values[study["band_in_overall"].values.astype(bool)]
+    return f" (the {inside[0]:g} Hz … {inside[-1]:g} Hz one-third-octave bands)" if inside.size \
+        else ""
+
+
 def _speeds(study):
     return [float(v) for v in study["speed_kmh"].values]
 
@@ -66,8 +75,9 @@ def results_markdown(study: xr.Dataset, config_source: str = "config/config.yaml
         f"Wheels: {', '.join(wheels)}; models: {', '.join(models)}; "
         f"{len(speeds)} speeds ({', '.join(f'{v:g}' for v in speeds)} km/h).",
         "",
-        f"Overall levels: {study.attrs.get('overall', 'A-weighted energetic band sum')} (the "
-        "10 Hz … 8 kHz one-third-octave bands, as the paper). Radiation: "
+        f"Overall levels: {study.attrs.get('overall', 'A-weighted energetic band sum')}"
+        f"{_overall_bands(study)}. Frequency rule: {study.attrs.get('frequency_rule', '?')}. "
+        "Radiation: "
         f"`{study.attrs.get('radiation_model', '?')}`. Differences are to `eulerian` (G and B, "
         "no stress stiffening); positive = louder than Eulerian. Our wheel geometry, "
         "radiation efficiencies (own BEM) and rigid-body parameters are model assumptions, "

@@ -168,6 +168,7 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
                                 {"units": "dB", "long_name": f"lwa minus that of "
                                  f"{REFERENCE_MODEL}"})
     ds.attrs.update(radiation_model=model_kind, air_density=rho0, sound_speed=c0,
+                    frequency_rule=str(first.attrs.get("frequency_rule", "uniform")),
                     level_floor_db=LEVEL_FLOOR_DB,
                     overall="energetic sum of the A-weighted bands that the frequency rule "
                             "covers whole (band_in_overall)")
