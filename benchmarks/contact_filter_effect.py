@@ -7,7 +7,7 @@ Reads a finished study (mobility, modes, roughness, contact filter and radiation
 recomputes each (wheel, speed) response and SWL with every filter of ``contact_filter.nc``:
 the configured one (``filter_db``), the two-dimensional DPRS, the linear DPRS (the former
 default: fully correlated, small roughness) and the CNOSSOS-EU curve for a 920 mm wheel at
-50 kN. Everything else (mobilities, track, efficiencies, frequency rule) is the study's.
+50 kN (as the ``table`` method applies the shipped CSV, end values held). Everything else (mobilities, track, efficiencies, frequency rule) is the study's.
 Prints a Markdown table: LWA of the reference model per filter, its change against the
 default, and the non-rotating − Eulerian and moving-load − Eulerian differences per filter.
 """
@@ -26,9 +26,10 @@ import yaml  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from rollnoise import datasets, interaction, soundpower  # noqa: E402
+from rollnoise import contact_filter, datasets, interaction, soundpower  # noqa: E402
 
 FILTERS = {"dprs_2d": "dprs2d_db", "dprs_linear": "dprs_linear_db", "CNOSSOS-EU": "cnossos_db"}
+CNOSSOS_TABLE = ROOT / "config/contact_filters/cnossos_eu_920mm_50kN.csv"
 
 
 def main(argv=None) -> int:
@@ -43,6 +44,9 @@ def main(argv=None) -> int:
     rough = datasets.read(results / "roughness.nc")
     filt = datasets.read(results / "contact_filter.nc")
     params = {k: config[k] for k in ("frequency", "track", "contact", "material", "radiation")}
+    # the CNOSSOS-EU curve as the table method applies it: end values held outside the table
+    filt["cnossos_db"] = ("wavelength_band", contact_filter.table_filter_db(
+        CNOSSOS_TABLE, filt["wavelength_centre"].values, "constant"))
     names = [n for n, v in FILTERS.items() if v in filt]
     print(f"configured filter: {filt.attrs.get('method')}; filters compared: {', '.join(names)}")
     print("\n| wheel | km/h | " + " | ".join(f"LWA {n}" for n in names)

@@ -69,9 +69,13 @@ def test_every_job_logs_and_benchmarks(tiny_study):
 
 # Known, reported deviations from "no NaN in any output" (issue 10); each entry must go once
 # its stage encodes the case without NaN (the test fails when an entry is no longer needed).
-# None left: campbell's "no critical speed" is the search limit + critical_speed_found mask,
-# and datasets.write refuses NaN unless a variable declares its meaning (missing_meaning).
-KNOWN_NON_FINITE: set[tuple[str, str]] = set()
+# campbell's "no critical speed" is the search limit + critical_speed_found mask, and
+# datasets.write refuses NaN unless a variable declares its meaning (missing_meaning): only
+# these declared gaps remain (bands outside the published CNOSSOS table; bands a DPRS grid
+# does not cover, in the per-grid convergence diagnostics).
+KNOWN_NON_FINITE: set[tuple[str, str]] = {
+    ("contact_filter.nc", "cnossos_db"), ("contact_filter.nc", "dprs2d_level_db"),
+    ("contact_filter.nc", "dprs2d_running_db")}
 
 
 def test_no_nan_or_inf_in_any_dataset(tiny_study):
