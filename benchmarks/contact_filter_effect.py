@@ -5,9 +5,10 @@
 
 Reads a finished study (mobility, modes, roughness, contact filter and radiation datasets) and
 recomputes each (wheel, speed) response and SWL with every filter of ``contact_filter.nc``:
-the configured one (``filter_db``), the two-dimensional DPRS, the linear DPRS (the former
-default: fully correlated, small roughness) and the CNOSSOS-EU curve for a 920 mm wheel at
-50 kN (as the ``table`` method applies the shipped CSV, end values held). Everything else (mobilities, track, efficiencies, frequency rule) is the study's.
+the two-dimensional DPRS, the linear DPRS (fully correlated, small roughness) and the
+CNOSSOS-EU curve for a 920 mm wheel at 50 kN (as the ``table`` method applies the shipped CSV,
+end values held). Everything else (mobilities, track, efficiencies, frequency rule) is the
+study's.
 Prints a Markdown table: LWA of the reference model per filter, its change against the
 default, and the non-rotating − Eulerian and moving-load − Eulerian differences per filter.
 """
