@@ -11,8 +11,8 @@ all models, the same job inputs are integrated three ways in one process, one co
 - the adaptive rule of the config (``frequency.grid: adaptive``, the default);
 - the paper's uniform grid, bins of ``frequency.step_hz`` from min_hz to max_hz with the
   roughness spread over whole bins;
-- the reference: midpoint bins of ``--reference-step`` Hz over the bands' full range, with the
-  exact band roughness density.
+- the reference: midpoint bins of ``--reference-step`` Hz over the bands' full range, split at
+  the break points of the integrand, with the exact band roughness density.
 
 Compared per band (bands within 30 dB of each spectrum's maximum): contact forces (model,
 direction), mean-square velocities (model, n, component), point velocities (model, n, point),
@@ -43,12 +43,21 @@ VARIABLES = ("contact_force", "mean_square_velocity", "point_mean_square_velocit
 BAND_TOL_DB, LWA_TOL_DB = 0.02, 0.01
 
 
-def reference_rule(frequency: dict, step: float):
+def reference_rule(frequency: dict, step: float, mob, speed_kmh: float, wavelength_edges):
+    """Midpoint bins of ``step`` Hz over the bands' range, split at the break points of the
+    integrand (band edges, f = V/λ_edge, the rotating-frame model's shifted edges), so that
+    the exact roughness density is constant over every bin."""
     span, band_set = quadrature.analysis_range(frequency)
     count = int(np.ceil((span[1] - span[0]) / step))
-    width = (span[1] - span[0]) / count
-    centres = span[0] + width * (np.arange(count) + 0.5)
-    return quadrature.Quadrature(centres, np.full(count, width), "adaptive", *span), band_set
+    edges = np.append(band_set["lower"], band_set["upper"][-1])
+    offsets = mob["velocity_frequency_offset"].values / (2 * np.pi)
+    breaks = np.concatenate([edges, quadrature.roughness_breaks(speed_kmh, wavelength_edges),
+                             quadrature.shifted_breaks(edges, offsets)])
+    cuts = np.unique(np.concatenate([np.linspace(*span, count + 1),
+                                     breaks[(breaks > span[0]) & (breaks < span[1])]]))
+    cuts = cuts[np.concatenate([[True], np.diff(cuts) > 1e-9 * cuts[1:]])]
+    centres, widths = 0.5 * (cuts[:-1] + cuts[1:]), np.diff(cuts)
+    return quadrature.Quadrature(centres, widths, "adaptive", *span), band_set
 
 
 def band_differences(test, ref, bands_ok) -> dict:
@@ -90,9 +99,10 @@ def main(argv=None) -> int:
     base = {k: config[k] for k in ("track", "contact", "material", "radiation")}
     adaptive = {**base, "frequency": {**config["frequency"], "grid": "adaptive"}}
     uniform = {**base, "frequency": {**config["frequency"], "grid": "uniform"}}
-    ref_rule, ref_bands = reference_rule(config["frequency"], args.reference_step)
+    wavelength_edges = np.append(rough["wavelength_lower"].values,
+                                 rough["wavelength_upper"].values[-1])
     load = os.getloadavg()[0]
-    print(f"reference: midpoint bins of {args.reference_step:g} Hz ({ref_rule.size} nodes); "
+    print(f"reference: midpoint bins of {args.reference_step:g} Hz split at the break points; "
           f"load average {load:.1f} on {os.cpu_count()} cores")
     header = (f"{'wheel':13s} {'km/h':>5s} {'rule':9s} {'nodes':>7s} {'time s':>7s} "
               f"{'force':>7s} {'v2':>7s} {'point':>7s} {'SWL':>7s} {'LWA':>7s}  (max |dB|)")
@@ -104,6 +114,8 @@ def main(argv=None) -> int:
         modes = datasets.read(results / wheel / "modes.nc", drop=["boundary_shape"])
         for speed in args.speeds:
             mob = datasets.read(results / wheel / "mobility" / f"{speed:g}.nc")
+            ref_rule, ref_bands = reference_rule(config["frequency"], args.reference_step, mob,
+                                                 speed, wavelength_edges)
             t = time.perf_counter()
             ref = interaction.wheel_response(mob, modes, rough, filt, adaptive, speed,
                                              rule=ref_rule, band_set=ref_bands)

@@ -232,6 +232,30 @@ def _tail_panels(f, g, reach, max_width, side, floor):
     return np.stack(near, axis=1)
 
 
+#: a pole whose core holds a pole this many times sharper owns no cell: the sharp one's panels
+#: resolve it (it is smooth on their scale)
+DOMINANCE = 3.0
+
+
+def _undominated(f, g, dominance: float = DOMINANCE):
+    """The poles without a ``dominance`` times sharper pole inside their core [f − γ, f + γ]."""
+    if f.size < 2:
+        return f, g
+    order = np.argsort(g, kind="stable")            # sharpest first
+    fs, gs = f[order], g[order]
+    keep = np.ones(f.size, bool)
+    sorted_f = np.sort(f)
+    sorted_idx = np.argsort(f, kind="stable")
+    lo = np.searchsorted(sorted_f, fs - gs, side="left")
+    hi = np.searchsorted(sorted_f, fs + gs, side="right")
+    # smallest half-width inside each core: a running minimum over the frequency-sorted poles
+    g_by_f = g[sorted_idx]
+    for k in np.flatnonzero(hi - lo > 1):
+        if g_by_f[lo[k]:hi[k]].min() * dominance < gs[k]:
+            keep[order[k]] = False
+    return f[keep], g[keep]
+
+
 #: a panel is at most this many times as wide as its distance to the nearest pole outside it
 #: (plus that pole's half-width): a sharp neighbour's tail is resolved in any cell
 SEPARATION = 1.0
@@ -279,6 +303,7 @@ def adaptive_quadrature(lower: float, upper: float, poles, breaks=(),
     f, g = peaks(poles)
     sharp = g < max_width * f                 # broader peaks are resolved by the background
     f, g = f[sharp], g[sharp]
+    f, g = _undominated(f, g)
     breaks = np.asarray(breaks, dtype=float).ravel()
     cut = np.unique(np.concatenate([[lower, upper],
                                     breaks[(breaks > lower) & (breaks < upper)]]))

@@ -43,11 +43,11 @@ def _table(header, rows):
 
 
 def _overall_bands(study) -> str:
-    """' (the 10 Hz … 10000 Hz bands)' from band_in_overall, or '' without it."""
+    """': the 10 Hz … 10000 Hz one-third-octave bands' from band_in_overall, or ''."""
     if "band_in_overall" not in study:
         return ""
     inside = study["band"].values[study["band_in_overall"].values.astype(bool)]
-    return f" (the {inside[0]:g} Hz … {inside[-1]:g} Hz one-third-octave bands)" if inside.size \
+    return f": the {inside[0]:g} Hz … {inside[-1]:g} Hz one-third-octave bands" if inside.size \
         else ""
 
 
