@@ -19,20 +19,24 @@ between poles the integrand is smooth. The frequency axis is cut into panels at
    constant over each wavelength band), and for a model whose harmonic n is assigned to
    f + s_n (the rotating-frame model, s_n = nΩ/2π) the band edges shifted by −s_n (and folded,
    −edge − s_n);
-2. the *core* of every pole cluster: [f_k − c γ_k, f_k + c γ_k] (poles whose cores overlap form
-   one cluster, its core from the first pole's lower end to the last's upper end), with
-   ``points_per_bandwidth`` Gauss–Legendre nodes per half-power bandwidth 2γ of its sharpest
-   pole;
-3. *tails*: between two cores the axis is split where the distances to the two neighbouring
-   cores, measured in the poles' own half-widths, are equal. Each side of a core is integrated
-   in the log-distance variable t = ln|f − f_k| (f_k the cluster's end pole on that side),
-   where both the Lorentzian tail (f·1/d² → e^{−t}) and a smooth background (→ e^{t}) are
-   entire functions: Gauss–Legendre in t with ``points_per_decade`` nodes per decade of distance
-   (at least two per panel). Tail panels are at most ``max_width`` · f wide in f (a further
-   split), so that features of the smooth part (rail and contact mobilities, couplings) are
-   sampled at least as finely as the background;
-4. the *background*, where no pole is nearer than the tails reach: plain Gauss–Legendre panels
-   of at most ``max_width`` · f.
+2. the *cells*: each pole owns the axis up to the midpoints with its neighbouring poles (a
+   broad pole whose core holds a ``DOMINANCE`` times sharper pole owns none: on the sharp
+   pole's panels it is smooth; poles broader than ``max_width`` · f own none either);
+3. the *core* of every pole, [f_k − γ_k, f_k + γ_k] within its cell: Gauss–Legendre with
+   ``points_per_bandwidth`` nodes per half-power bandwidth 2γ_k (at least two);
+4. the *tails*, from the core to the cell's ends, in the log-distance variable
+   t = ln|f − f_k|, where both the Lorentzian tail (f·1/d² → e^{−t}) and a smooth background
+   (→ e^{t}) are entire functions: panels of a decade, at most ``max_width`` · f wide (so that
+   the smooth part — rail and contact mobilities, couplings — is sampled at least that finely),
+   with ``points_per_decade`` Gauss–Legendre nodes per decade of distance (at least two);
+5. a last refinement: no panel is wider than ``SEPARATION`` times its distance to the nearest
+   pole outside it plus that pole's half-width (panels are halved until it holds), so that a
+   sharp neighbour's tail is resolved in any cell. Without poles the rule is graded plain
+   panels of at most ``max_width`` · f.
+
+The poles are those of every model of the job below fmax and the poles of the wheel coupled to
+rail and contact (:func:`rollnoise.interaction.coupled_poles`: where the contact spring
+dominates the track, coupled resonances are as sharp as the wheel's but shifted from them).
 
 No node lies on a break point, so every node belongs to exactly one band (shifted or not);
 the weights of a panel sum to its length (log panels are normalised), hence a constant density
