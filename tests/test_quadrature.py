@@ -143,6 +143,28 @@ def test_coupled_poles_of_a_mode_on_a_contact_spring_are_the_stiffened_oscillato
     assert abs(roots[0].imag / (2 * np.pi) - 1500.0) > 300      # 409 Hz from the free mode
 
 
+@pytest.mark.parametrize("coupled_hz", [1580.0, 1995.0, 2000.5, 2010.0, 2600.0])
+def test_coupled_pole_is_found_once_wherever_it_falls_against_the_windows(coupled_hz):
+    """The eigenvalue windows (one-third octaves from 100 Hz: edges at 1587, 2000, 2520 Hz)
+    freeze the track at their centres; a coupled pole near or across a window edge from its
+    free mode must still be found, once."""
+    m, f0 = 20.0, 1500.0
+    big_k = m * (2 * np.pi * f0) ** 2
+    k = m * (2 * np.pi) ** 2 * (coupled_hz**2 - f0**2)
+    mob = _sdof_mobility(m, big_k, 1e-4)
+
+    def y_track(f):
+        out = np.zeros((np.size(f), 2, 2), complex)
+        out[:, 0, 0] = 2j * np.pi * np.asarray(f) / k
+        out[:, 1, 1] = 1.0
+        return out
+
+    roots = ia.coupled_poles(mob, "nonrotating", y_track, 100.0, 10000.0)
+    expected = np.roots([m, 2 * 1e-4 * np.sqrt(big_k * m), big_k + k])
+    assert roots.size == 1
+    np.testing.assert_allclose(roots, expected[expected.imag > 0], rtol=1e-9)
+
+
 @pytest.fixture(scope="module")
 def ring():
     return _with_outputs(ring_modes(ring_parameters(coupling=0.3), n_max=N_MAX))

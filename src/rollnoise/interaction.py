@@ -714,9 +714,12 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
 
     Where the contact spring dominates Y_t (high frequencies) the coupled resonances are as
     sharp as the wheel's own modes but shifted from them, so a frequency rule built from the
-    wheel's poles alone would miss them. Per frequency window (ratio ``window``) Y_t is frozen
-    at the window centre and the poles outside [f_a/r, r f_b] (r the window ratio, conjugate
-    poles included) are lumped into a constant;
+    wheel's poles alone would miss them. Per frequency window [f_a, f_b] (ratio ``window``)
+    Y_t is frozen at the window centre; the poles above r f_b (r the window ratio; the
+    conjugate poles) and the weakly coupled ones (whose coupled pole stays within a tenth of
+    their half-width) are lumped into a constant, every other pole below r f_b is explicit
+    (a strongly coupled mode may move far: a contact spring raises it by hundreds of Hz);
+    roots within half a window beyond the window are kept and duplicates merged;
     each C_k is of rank one (a_k b_kᵀ), so Y(s) = D + Σ λ_k a_k b_kᵀ/(s − λ_k) and its zeros
     are the eigenvalues of Λ − B D⁻¹ A (a state-space realisation). ``newton`` steps of
     Newton's method on det Y(s) with the full Y_w and Y_t continued to first order off the real
@@ -739,7 +742,7 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     for w, (fa, fb) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
         centre = np.sqrt(fa * fb)
         s0 = 2j * np.pi * centre
-        near = ok & (freq >= fa / window) & (freq <= fb * window)
+        near = ok & (freq >= 0) & (freq <= fb * window)
         if not near.any():
             continue
         d = ((s0 / (s0 - poles)) @ residues.reshape(-1, 4)).reshape(2, 2) \
@@ -761,7 +764,10 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         lam = poles[near]
         system = np.diag(lam) - b[near] @ d_inv @ (a[near] * lam[:, None]).T
         values = np.linalg.eigvals(system)
-        inside = (values.imag >= 2 * np.pi * fa) & (values.imag < 2 * np.pi * fb)
+        # windows overlap by half a window each side: a root whose frozen-track estimate falls
+        # just outside its window is still found (duplicates are merged after Newton)
+        margin = np.sqrt(window)
+        inside = (values.imag >= 2 * np.pi * fa / margin) & (values.imag < 2 * np.pi * fb * margin)
         roots.append(values[inside])
     if not roots:
         return np.empty(0, complex)
@@ -787,4 +793,9 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         new = s - step
         # a root never crosses to the unstable side: there, halve its damping instead
         s = np.where(new.real < 0, new, 0.5 * s.real + 1j * new.imag)
-    return s[np.isfinite(s) & (s.real < 0)]
+    s = s[np.isfinite(s) & (s.real < 0) & (s.imag >= 2 * np.pi * lower)
+          & (s.imag <= 2 * np.pi * upper)]
+    s = s[np.lexsort((s.real, s.imag))]
+    distinct = np.ones(s.size, bool)
+    distinct[1:] = np.abs(np.diff(s)) > 1e-9 * np.abs(s[1:])
+    return s[distinct]
