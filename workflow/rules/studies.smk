@@ -304,8 +304,6 @@ use rule contact_filter as study_contact_filter with:
         f"{RESULTS}/studies/{{study}}/{{variant}}/contact_filter.nc",
     log:
         "logs/studies/{study}/{variant}/contact_filter.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/contact_filter.tsv"
 
 
 # response and swl were written against the response branch before it reached main: if their

@@ -42,8 +42,8 @@ rule contact_filter:
         f"{RESULTS}/contact_filter.nc",
     log:
         "logs/contact_filter.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/contact_filter.tsv"
+    # no benchmark directive: Snakemake forbids it on cached rules; the log records time and memory
+    cache: True
     script:
         "../scripts/contact_filter.py"
 

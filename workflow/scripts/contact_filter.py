@@ -1,6 +1,7 @@
 """Rule contact_filter: config contact/material + roughness.nc -> contact_filter.nc
 (rollnoise.contact_filter)."""
 
+import resource
 import time
 
 from rollnoise import datasets
@@ -24,4 +25,5 @@ with open(sm.log[0], "w") as log:
               f"{seconds['dprs_2d']:.2f} s (Newton iterations per grid "
               f"{ds.attrs['dprs2d_newton_iterations']}, springs {ds.attrs['dprs2d_springs']}, "
               f"mean share of nominal springs in contact {ds.attrs['dprs2d_contact_fraction']}); "
-              f"total {time.perf_counter() - start:.2f} s\n")
+              f"total {time.perf_counter() - start:.2f} s, peak memory "
+              f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB\n")
