@@ -182,14 +182,15 @@ def _track_function(f):
     return y
 
 
-def _ring_response(ring, mob, rule, band_set, speed):
+def _ring_response(ring, mob, rule, band_set, speed, keep_modal=False):
     wl = bands.third_octave_bands(0.005, 2.0, reference=1.0)
     ms = 1e-12 * (wl["centre"] / 0.1) ** 2
     v = speed / 3.6
     g = (roughness.band_density(rule.frequency, v, wl["lower"], wl["upper"], ms)
          if rule.kind == "adaptive" else None)
     y = _track_function(rule.frequency)
-    return ia.response_bands(mob, ring, rule, y, np.zeros_like(y), g, band_set=band_set)
+    return ia.response_bands(mob, ring, rule, y, np.zeros_like(y), g, band_set=band_set,
+                             keep_modal=keep_modal)
 
 
 @pytest.mark.slow
@@ -234,6 +235,38 @@ def test_quadrature_ring_model_adaptive_equals_fine_uniform_to_0_02_db(ring):
                                  rule.weight * (1 + 0.01 * np.sin(rule.frequency / 50.0)),
                                  "adaptive", rule.lower, rule.upper)
     assert worst(bent) > 0.02
+
+
+def test_modal_cross_spectra_on_the_adaptive_rule_equal_eq36_for_the_gram_form(ring):
+    """The modal cross-spectra (radiation.model: modal) use the same adaptive rule, including
+    the rotating-frame model's shifted bands: with R_n = ρ0c0σS(Γ_r + Γ_a)/2, σ_r = σ_z, the
+    modal power equals eq. (36) from the mean squares of the same rule."""
+    from rollnoise import soundpower as sw
+    from test_response import _radiation
+
+    speed = 250.0
+    mob = mb.wheel_mobility(ring, speed, models=mb.MODELS, damping=DAMPING)
+    band_set = {k: v[3:-3] for k, v in bands.third_octave_bands(20, 2500).items()}
+    edges = np.append(band_set["lower"], band_set["upper"][-1])
+    offsets = mob["velocity_frequency_offset"].values / (2 * np.pi)
+    rule = quadrature.adaptive_quadrature(
+        band_set["lower"][0], band_set["upper"][-1], mob["poles"].values,
+        np.concatenate([edges, quadrature.shifted_breaks(edges, offsets)]))
+    resp = _ring_response(ring, mob, rule, band_set, speed, keep_modal=True)
+    centres = resp["band_centre"].values
+    sigma = RNG.uniform(0.1, 1.0, (N_MAX + 1, centres.size))
+    rad = _radiation(N_MAX, centres, sigma, sigma)
+    area = 0.4
+    gram = (ring["surface_gram_radial"] + ring["surface_gram_axial"]).values
+    rad["radiation_resistance"] = (("n", "frequency", "mode", "mode2"),
+                                   (1.2 * 343 * area * sigma[:, :, None, None]
+                                    * gram[:, None] / 2).astype(complex))
+    params = {"min_hz": 20.0, "max_hz": 2500.0, "step_hz": 1.0}
+    eff = sw.swl_dataset([resp], rad, {"model": "efficiency"}, params,
+                         areas={"radial": area, "axial": area})
+    mod = sw.swl_dataset([resp], rad, {"model": "modal"}, params)
+    np.testing.assert_allclose(mod["sound_power"].sum("component").values,
+                               eff["sound_power"].sum("component").values, rtol=1e-10)
 
 
 def test_frequency_config_errors_name_the_key():
