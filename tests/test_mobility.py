@@ -34,8 +34,10 @@ def _direct(modes, speed_kmh, model, freq, damping=DAMPING, effects_override=Non
         g, b, kg = (cj(h[v].values) for v in ("gyroscopic", "centrifugal", "geometric_stiffness"))
         phi = cj(h["contact_shape"].transpose("mode", "direction").values)
         if model in ("nonrotating", "moving_load", "moving_load_rotating_frame"):
-            ws = w + n * omega if model != "nonrotating" else w
-            dyn = -ws[:, None, None] ** 2 * eye + 1j * ws[:, None, None] * c + k
+            # eq. (29): each flexible mode at ω + nΩ; rigid-body modes (f0 < 1 Hz) stay at ω
+            shift = n * omega * (w0 >= 2 * np.pi) if model != "nonrotating" else 0 * w0
+            ws = w[:, None] + shift[None, :]                      # (freq, mode)
+            dyn = eye * (-ws**2 + 1j * ws * np.diag(c) + np.diag(k))[:, None, :]
         else:
             effects = effects_override if effects_override is not None else (
                 {"g", "b", "k"} if model == "eulerian_stress_stiffening" else {"g", "b"})
@@ -170,6 +172,27 @@ def test_passivity(ring, speed):
     y = mb.sample(mob, f)
     for d in ("radial", "axial"):
         assert np.all(y.sel(direction=d, force_direction=d).values.real >= 0), (speed, d)
+
+
+@pytest.mark.parametrize("speed", [10.0, 160.0, 350.0, 500.0])
+def test_passivity_of_a_free_wheel_at_every_pole(speed):
+    """A free ring (rigid-body modes at n = 0, ±1): Re Y_vv, Re Y_ll ≥ 0 for every model,
+    sampled across every pole of every model (f_k ± 5 half-widths) as well as on a grid, so that
+    narrow features cannot hide between samples. The moving-load models keep the rigid-body
+    modes unshifted; shifted to nΩ they give Re Y < 0 beside Ω/2π."""
+    free = ring_modes(ring_parameters(foundation=0.0), n_max=3)
+    assert np.sum(free["f0"].values < 1.0) >= 3
+    mob = mb.wheel_mobility(free, speed, damping=DAMPING)
+    lam = mob["poles"].values.ravel()
+    lam = lam[(lam.imag > 0) & (lam.imag / (2 * np.pi) < 10000.0)]
+    peaks = (lam.imag[:, None] + np.linspace(-5, 5, 41)[None, :] * np.abs(lam.real)[:, None])
+    f = np.concatenate([peaks.ravel() / (2 * np.pi), np.arange(1.0, 10000.0, 0.5)])
+    f = np.unique(f[f > 0.5])
+    y = mb.sample(mob, f)
+    for d in ("radial", "axial"):
+        real = y.sel(direction=d, force_direction=d).values.real
+        scale = np.abs(y.sel(direction=d, force_direction=d).values).max()
+        assert np.all(real >= -1e-12 * scale), (speed, d, real.min() / scale)
 
 
 def test_rigid_body_receptance_signs():

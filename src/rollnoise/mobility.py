@@ -180,8 +180,17 @@ def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
         cache[key] = _frame_pole_residue(modes, n, omega, frame, effects, damping, model)
     poles, modal, force, contact = cache[key]
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
-        poles = poles - 1j * n * omega
+        poles = poles - 1j * n * omega * ~rigid_poles(poles)
     return poles, modal, force, contact
+
+
+def rigid_poles(poles) -> np.ndarray:
+    """Poles of rigid-body modes (|λ| below rotation.RIGID_OMEGA; regularised to
+    RIGID_REGULARISATION_HZ). The moving-load models leave them unshifted: a rigid-body motion
+    is the same in both frames only with the Coriolis and centrifugal terms these models omit,
+    and the wheelset's rigid-body motion belongs to the inertial frame (paper §3); shifted to
+    nΩ they would put an almost undamped free-body resonance at Ω/2π, with Re Y < 0 beside it."""
+    return np.abs(np.asarray(poles)) < rotation.RIGID_OMEGA
 
 
 def _frame_pole_residue(modes, n, omega, frame, effects, damping, model):
