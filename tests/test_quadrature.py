@@ -122,17 +122,23 @@ def _sdof_mobility(mass, stiffness, damping_ratio):
                "force_direction": ["radial", "axial"]})
 
 
+def _contact_spring(k):
+    """Y_t(f) of a vertical contact spring k (a stiff lateral direction with no root)."""
+    def y_track(f):
+        out = np.zeros((np.size(f), 2, 2), complex)
+        out[:, 0, 0] = 2j * np.pi * np.asarray(f) / k
+        out[:, 1, 1] = 1.0
+        return out
+    return y_track
+
+
 def test_coupled_poles_of_a_mode_on_a_contact_spring_are_the_stiffened_oscillator():
     """A mode (m, K, ζ) in series with a contact spring k: the roots of det[Y_w + Y_t] are those
     of m s² + c s + (K + k) = 0 (the lateral direction is a stiff spring with no root)."""
     m, big_k, k = 20.0, 20.0 * (2 * np.pi * 1500.0) ** 2, 1.1e9
     mob = _sdof_mobility(m, big_k, 1e-4)
 
-    def y_track(f):
-        out = np.zeros((np.size(f), 2, 2), complex)
-        out[:, 0, 0] = 2j * np.pi * np.asarray(f) / k
-        out[:, 1, 1] = 1.0
-        return out
+    y_track = _contact_spring(k)
 
     roots = ia.coupled_poles(mob, "nonrotating", y_track, 100.0, 10000.0)
     c = 2 * 1e-4 * np.sqrt(big_k * m)
@@ -153,11 +159,7 @@ def test_coupled_pole_is_found_once_wherever_it_falls_against_the_windows(couple
     k = m * (2 * np.pi) ** 2 * (coupled_hz**2 - f0**2)
     mob = _sdof_mobility(m, big_k, 1e-4)
 
-    def y_track(f):
-        out = np.zeros((np.size(f), 2, 2), complex)
-        out[:, 0, 0] = 2j * np.pi * np.asarray(f) / k
-        out[:, 1, 1] = 1.0
-        return out
+    y_track = _contact_spring(k)
 
     roots = ia.coupled_poles(mob, "nonrotating", y_track, 100.0, 10000.0)
     expected = np.roots([m, 2 * 1e-4 * np.sqrt(big_k * m), big_k + k])
