@@ -2,7 +2,7 @@
 0-500 km/h, critical speeds to 4000 km/h) on a wheel-sized modal basis.
 
 Uses results/{wheel}/modes.nc if it exists (wheels given as arguments, default straight_web),
-otherwise a synthetic basis with 63 modes per n (the wheelset's count). Target (issue 3):
+otherwise a synthetic basis with 63 modes per n (the wheelset's count). Target:
 <= 20 s for one wheel. Also times the critical-speed search alone. No asserts.
 Run: PYTHONPATH=src python benchmarks/bench_campbell.py [wheel ...]
 """

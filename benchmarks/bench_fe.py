@@ -2,7 +2,7 @@
 
 Prints times, assembly time per element and peak memory (resource.getrusage, parent and the
 worker processes of the modal basis); no asserts.
-Targets (issue 2): straight_web <= 30 s, wheelset <= 3 min on 2 cores, peak memory <= 4 GB.
+Targets: straight_web <= 30 s, wheelset <= 3 min on 2 cores, peak memory <= 4 GB.
 Run: PYTHONPATH=src python benchmarks/bench_fe.py [--workers N] [wheel ...]
 (default straight_web only, to stay within the ~60 s budget of `make bench`; the wheelset takes
 minutes: pass `wheelset`).

@@ -1,4 +1,4 @@
-"""Between-workflow cache (issue 8, item 4): a second checkout takes the expensive results of
+"""Between-workflow cache: a second checkout takes the expensive results of
 the first from Snakemake's output cache instead of recomputing them."""
 
 from __future__ import annotations

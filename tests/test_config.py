@@ -1,5 +1,5 @@
 """A bad config stops before any job with one sentence naming the file, the key and the
-allowed values (issue 10, first bullet): rollnoise.config directly, then `snakemake -n` on a
+allowed values: rollnoise.config directly, then `snakemake -n` on a
 repository copy."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Determinism (issue 10): every stage computed twice, in two interpreters with different hash
+"""Determinism: every stage computed twice, in two interpreters with different hash
 seeds, gives identical numbers in every variable (only the provenance time differs); mode
 shapes do not depend on the eigen-solver's start vector (sign normalisation)."""
 

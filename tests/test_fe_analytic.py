@@ -1,4 +1,4 @@
-"""Analytic validation of the FE model and modal basis (issue 2 must-shows, issue 3 item 2).
+"""Analytic validation of the FE model and modal basis.
 
 The cross-sections are meshed "as a polygon" with ``rollnoise.mesh`` when the mesh module is
 available, otherwise with the structured quad8 mesher of ``tests/structured_mesh.py``.
@@ -95,7 +95,7 @@ def test_free_ring_in_plane_flexure():
         assert f_fe == pytest.approx(f_ref, rel=0.015), n
 
 
-# ---- centrifugal stress of a thin rotating annulus (issue 3) ------------------------------------
+# ---- centrifugal stress of a thin rotating annulus ------------------------------------
 def test_rotating_annulus_plane_stress():
     a, b, h = 0.1, 0.4, 0.004
     mesh = polygon_mesh(a, b, -h / 2, h / 2, 0.004, name="thin_disc")

@@ -1,4 +1,4 @@
-"""Interrupted runs (issue 10): a writer killed mid-write (SIGKILL) leaves no valid-looking output
+"""Interrupted runs: a writer killed mid-write (SIGKILL) leaves no valid-looking output
 at the target path (datasets.write writes a hidden temporary file and renames it), an existing
 older output stays intact, and a rerun completes; the same through Snakemake."""
 

@@ -1,4 +1,4 @@
-"""Execution profiles (issue 8 item 7): the SLURM profile's settings drive a cluster executor.
+"""Execution profiles: the SLURM profile's settings drive a cluster executor.
 SLURM itself is not available in CI, so the profile is run with the generic cluster executor
 (snakemake-executor-plugin-cluster-generic) whose submit command starts each job script as a
 local background process and records the resources it was given."""

@@ -1,4 +1,4 @@
-"""Property tests (hypothesis) of the pure functions (issue 10): band integration conserves
+"""Property tests (hypothesis) of the pure functions: band integration conserves
 energy, A-weighting's monotonic pieces and asymptotes, wheel mobility passivity for random modal
 sets, polygon profile round trips and self-intersection detection."""
 

@@ -1,5 +1,5 @@
 """BEM on the wheel meshes: boundary extraction, interior ring source, modal radiation resistance
-and boundary-element convergence at 5 kHz (issue 6)."""
+and boundary-element convergence at 5 kHz."""
 
 import importlib.util
 

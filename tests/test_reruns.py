@@ -1,4 +1,4 @@
-"""Exact reruns (issue 8, item 3): after one change, a dry run with every rerun trigger
+"""Exact reruns: after one change, a dry run with every rerun trigger
 schedules exactly the jobs the change feeds. The tiny study is built once in a temporary copy
 of the repository; each case then changes one thing (an extra config file on top of the tiny
 one, or an edited library file, restored afterwards) and inspects the scheduled jobs.

@@ -1,4 +1,4 @@
-"""The fast rotation paths reproduce the general ones they replace (performance, issue 9).
+"""The fast rotation paths reproduce the general ones they replace.
 
 - ``symmetric_state_eigen`` (real symmetric 2m problem) has the roots of the general state
   matrix of eq. (26), and declines (None) where K_d is not positive definite;

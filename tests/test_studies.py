@@ -1,4 +1,4 @@
-"""Parameter studies (issue 8 item 5, issue 10 study tables): the study tables are checked
+"""Parameter studies: the study tables are checked
 with one clear error; a study recomputes only what its variants change."""
 
 from __future__ import annotations

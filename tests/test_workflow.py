@@ -1,4 +1,4 @@
-"""The tiny study end to end (issue 8, "must show"): every expected output exists, every
+"""The tiny study end to end: every expected output exists, every
 dataset opens with plain xarray, carries the provenance attributes and holds no NaN or inf;
 the report captions every figure; the archive verifies and a one-byte change is caught."""
 
@@ -67,7 +67,7 @@ def test_every_job_logs_and_benchmarks(tiny_study):
             assert (repo / j.log[0]).read_text().strip(), f"{j.rule}: empty log"
 
 
-# Known, reported deviations from "no NaN in any output" (issue 10); each entry must go once
+# Known, reported deviations from "no NaN in any output"; each entry must go once
 # its stage encodes the case without NaN (the test fails when an entry is no longer needed).
 # campbell's "no critical speed" is the search limit + critical_speed_found mask, and
 # datasets.write refuses NaN unless a variable declares its meaning (missing_meaning): only

@@ -3,7 +3,7 @@ energy-conserving integration of a narrowband spectral density into bands.
 
 Band index ``x`` (integer) has the exact mid-band value ``10**(x/10)`` times a reference
 (1000 Hz for frequency bands, 1 m for wavelength bands), edges ``G**(±1/6)`` times the centre
-with ``G = 10**(3/10)`` (PHYSICS.md "Bands and weighting"). Nominal labels follow the R10
+with ``G = 10**(3/10)`` (IEC 61260-1, IEC 61672-1). Nominal labels follow the R10
 series (1, 1.25, 1.6, 2, 2.5, 3.15, 4, 5, 6.3, 8) times a power of ten.
 """
 
@@ -58,7 +58,7 @@ def third_octave_bands(low_nominal: float = 10.0, high_nominal: float = 10000.0,
 
 
 def a_weighting(frequency):
-    """IEC 61672-1 A-weighting A(f) in dB (PHYSICS.md "Bands and weighting")."""
+    """IEC 61672-1 A-weighting A(f) in dB (IEC 61260-1, IEC 61672-1)."""
     f2 = np.asarray(frequency, dtype=float) ** 2
     gain = (A_F4**2 * f2**2) / ((f2 + A_F1**2) * np.sqrt(f2 + A_F2**2)
                                 * np.sqrt(f2 + A_F3**2) * (f2 + A_F4**2))

@@ -83,7 +83,7 @@ def git_commit() -> str:
 
 def provenance(config_slice: Mapping | None = None,
                inputs: Iterable[str | os.PathLike] = ()) -> dict[str, str]:
-    """Provenance attributes of DESIGN.md: versions, commit, time, config slice and inputs."""
+    """Provenance attributes: versions, commit, time, config slice and inputs."""
     slice_json = canonical_json(dict(config_slice or {}))
     return {
         "rollnoise_version": __version__,

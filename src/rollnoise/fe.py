@@ -212,7 +212,7 @@ def gradient_operators(bs: Basis) -> tuple[np.ndarray, np.ndarray]:
     """G0, G1 (e, g, 9, 3a): displacement gradient in cylindrical coordinates, (G0 + in G1) u_n.
 
     Rows (component k = r, θ, z) × (∂/∂r, (1/r)∂/∂θ with the coupling terms, ∂/∂z):
-    H_rθ = (in u_r − u_θ)/r, H_θθ = (in u_θ + u_r)/r, H_zθ = in u_z / r (PHYSICS.md; used
+    H_rθ = (in u_r − u_θ)/r, H_θθ = (in u_θ + u_r)/r, H_zθ = in u_z / r (used
     instead of the garbled printed B2 of paper A.13).
     """
     Nr = np.broadcast_to(bs.N[None], bs.dNdr.shape) / bs.r[:, :, None]

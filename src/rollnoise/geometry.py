@@ -18,7 +18,7 @@ Profiles come from YAML files (:func:`load_profile`) of ``kind``
 Wheel coordinates: z = 0 at the flange back of a single wheel, the tread towards +z (field
 side). The wheelset is symmetric about z = 0, its flange backs at z = ±back_to_back/2; its
 contact and web-centre points are those of the +z wheel. The dimensions are model
-assumptions (PHYSICS.md, "Wheel and wheelset geometry"), not a published wheel.
+assumptions (docs/architecture.md, config/wheels/), not a published wheel.
 """
 
 from __future__ import annotations
@@ -242,7 +242,7 @@ class WheelDimensions:
     """Named dimensions of one wheel, m (defaults: our representative high-speed wheel).
 
     Single-wheel coordinates: z = 0 at the flange back, tread towards +z. The tread is a cone
-    of slope ``tread_conicity`` through (rolling_radius, taping_line) (PHYSICS.md).
+    of slope ``tread_conicity`` through (rolling_radius, taping_line).
     """
 
     rolling_radius: float = 0.435        # r0 at the taping line

@@ -9,7 +9,7 @@ amplitudes and the contact-point receptance are
 with poles λ_k (rad/s), modal residues r_k, force residues l_k·φ^H e_d and contact residues
 R_k = (φ_c · r_k)(l_k · φ_c^*). The contact mobility is Y(ω) = iω Σ_n α_n(ω) (+ rigid body).
 
-Models (coordinate ``model``; DESIGN.md names), all with modal damping C̃_n of eq. (25):
+Models (coordinate ``model``), all with modal damping C̃_n of eq. (25):
 
 - ``nonrotating`` — eq. (28): Ω = 0.
 - ``moving_load`` — eq. (29): the non-rotating wheel under a load moving round it; the
@@ -220,7 +220,8 @@ def _frame_pole_residue(modes, n, omega, frame, effects, damping, model):
 
 def rigid_body_inverse_mass(mass: float, roll_inertia: float, half_spacing: float, r0: float,
                             axial_outward: bool = True) -> np.ndarray:
-    """Wheelset rigid-body contact receptance times (iω)², (radial, axial)² (PHYSICS.md).
+    """Wheelset rigid-body contact receptance times (iω)², (radial, axial)² (Newton–Euler of a
+    free rigid wheelset).
 
     Free wheelset of mass M and roll inertia I_x, contact at lateral distance L from the centre
     and r0 below the axle: [[1/M + L²/I_x, c], [c, 1/M + r0²/I_x]], c = −s L r0/I_x, with
