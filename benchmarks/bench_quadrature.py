@@ -4,8 +4,10 @@
     options: --results DIR (default results), --config FILE (default config/config.yaml),
              --wheels W [W ...], --speeds V [V ...], --reference-step HZ (default 0.01)
 
-Needs a study's mobility, modes, roughness, contact-filter and radiation datasets (run the
-study, or `snakemake -c2 results/{wheel}/mobility/{speed}.nc ...`). For every wheel and speed,
+Needs a study's modes, roughness, contact-filter and radiation datasets (and the wheelset's
+rigid_body.nc): run the study. The wheel models of each speed are formed in memory as the
+response jobs form them (a mobility file of that speed is read instead if there is one). For
+every wheel and speed,
 all models, the same job inputs are integrated three ways in one process, one core:
 
 - the adaptive rule of the config (``frequency.grid: adaptive``, the default);
@@ -37,7 +39,8 @@ import yaml  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from rollnoise import datasets, interaction, quadrature, soundpower  # noqa: E402
+from rollnoise import config as rn_config  # noqa: E402
+from rollnoise import datasets, interaction, mobility, quadrature, soundpower  # noqa: E402
 
 VARIABLES = ("contact_force", "mean_square_velocity", "point_mean_square_velocity")
 BAND_TOL_DB, LWA_TOL_DB = 0.02, 0.01
@@ -58,6 +61,22 @@ def reference_rule(frequency: dict, step: float, mob, speed_kmh: float, waveleng
     cuts = cuts[np.concatenate([[True], np.diff(cuts) > 1e-9 * cuts[1:]])]
     centres, widths = 0.5 * (cuts[:-1] + cuts[1:]), np.diff(cuts)
     return quadrature.Quadrature(centres, widths, "adaptive", *span), band_set
+
+
+def wheel_models(results: Path, config: dict, wheel: str, modes, speed: float):
+    """The speed's wheel models: its mobility file if the study made one, else formed in
+    memory from modes.nc as the response job forms them."""
+    stored = results / wheel / "mobility" / f"{speed:g}.nc"
+    if stored.exists():
+        return datasets.read(stored)
+    rigid = rn_config.rigid_body_params(config, wheel)
+    if rigid is not None:
+        body_wheel = rn_config.rigid_body_mesh_wheel(config, wheel)
+        body = (datasets.read(results / body_wheel / "rigid_body.nc")
+                if body_wheel is not None else None)
+        rigid = mobility.rigid_body_terms(rigid, body)
+    return mobility.wheel_mobility(modes, speed, models=config["study"]["models"],
+                                   damping=config["damping"], rigid_body=rigid)
 
 
 def band_differences(test, ref, bands_ok) -> dict:
@@ -113,7 +132,7 @@ def main(argv=None) -> int:
         radiation = datasets.read(results / efficiency_wheel / "radiation.nc")
         modes = datasets.read(results / wheel / "modes.nc", drop=["boundary_shape"])
         for speed in args.speeds:
-            mob = datasets.read(results / wheel / "mobility" / f"{speed:g}.nc")
+            mob = wheel_models(results, config, wheel, modes, speed)
             ref_rule, ref_bands = reference_rule(config["frequency"], args.reference_step, mob,
                                                  speed, wavelength_edges)
             t = time.perf_counter()

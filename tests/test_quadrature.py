@@ -149,6 +149,21 @@ def test_coupled_poles_of_a_mode_on_a_contact_spring_are_the_stiffened_oscillato
     assert abs(roots[0].imag / (2 * np.pi) - 1500.0) > 300      # 409 Hz from the free mode
 
 
+def test_coupled_poles_of_a_degenerate_pair_are_the_coupled_root_alone():
+    """The mode of the previous test split over ±n (half the residue each, the nonrotating
+    wheel's degenerate pair): one combination couples (the stiffened oscillator), the other
+    leaves the realisation an eigenvalue on the free pole, which is a pole of det Y, not a
+    root, and must not be returned."""
+    m, big_k, k = 20.0, 20.0 * (2 * np.pi * 1500.0) ** 2, 1.1e9
+    one = _sdof_mobility(m, big_k, 1e-4)
+    pair = xr.concat([one.assign_coords(n=[-1]), one.assign_coords(n=[1])], dim="n",
+                     data_vars=["poles", "contact_residue", "velocity_frequency_offset"])
+    pair["contact_residue"] = 0.5 * pair["contact_residue"]
+    roots = ia.coupled_poles(pair, "nonrotating", _contact_spring(k), 100.0, 10000.0)
+    expected = np.roots([m, 2 * 1e-4 * np.sqrt(big_k * m), big_k + k])
+    np.testing.assert_allclose(roots, expected[expected.imag > 0], rtol=1e-9)
+
+
 @pytest.mark.parametrize("coupled_hz", [1580.0, 1995.0, 2000.5, 2010.0, 2600.0])
 def test_coupled_pole_is_found_once_wherever_it_falls_against_the_windows(coupled_hz):
     """The eigenvalue windows (one-third octaves from 100 Hz: edges at 1587, 2000, 2520 Hz)

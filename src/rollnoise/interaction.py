@@ -58,7 +58,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from rollnoise import bands, mobility, quadrature, roughness
+from rollnoise import bands, contact, mobility, quadrature, rail, roughness, track
 
 COMPONENTS = ("radial", "axial")
 POINTS = ("contact", "web_centre")
@@ -659,8 +659,6 @@ def track_mobility_function(params: Mapping, speed_kmh: float):
     the Timoshenko track (rollnoise.track) and the Hertz contact spring with the lateral creep
     damper (rollnoise.contact), cheap at any frequencies, so every response job evaluates them
     at its own nodes. The Hertz contact is solved once."""
-    from rollnoise import contact, track
-
     track.check_track(params["track"])
     hertz = contact.wheel_rail_hertz(params["contact"], params["material"])
     k_v = hertz.stiffness
@@ -702,8 +700,6 @@ def wheel_response(mob: xr.Dataset, modes: xr.Dataset, rough: xr.Dataset,
                      for group in _model_groups(mob, [str(m) for m in mob["model"].values])]
         rule, band_set = quadrature.response_quadrature(params["frequency"], mob, speed_kmh,
                                                         edges, extra_poles=extra)
-    from rollnoise import rail
-
     y_track = track_mobility(rule.frequency)
     density = roughness_density(rule, speed_kmh, rough, contact_filter)
     rail_integral = np.stack([rail.integrated_squared_receptance(rule.frequency,
@@ -807,26 +803,46 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         return np.empty(0, complex)
     s = np.concatenate(roots)
 
-    def det(z):
-        # Y_t continued off the real axis to first order: Y_t(iω + x) ≈ Y_t(iω) + x dY_t/d(iω)
+    def det_and_slope(z):
+        # det Y(z) and its derivative: Y_w exactly (Y_w' = −Σ λ_k C_k/(z − λ_k)² − M/z²), Y_t
+        # continued off the real axis to first order, Y_t(iω + x) ≈ Y_t(iω) + x dY_t/d(iω)
         f = np.clip(z.imag / (2 * np.pi), lower, upper)
         df = 1e-6 * f
-        slope = (track_mobility(f + df) - track_mobility(f - df)) / (2j * np.pi * 2 * df)[
-            :, None, None]
+        y_t = track_mobility(np.concatenate([f, f + df, f - df]))
+        y_t, slope = y_t[:f.size], ((y_t[f.size:2 * f.size] - y_t[2 * f.size:])
+                                    / (2j * np.pi * 2 * df)[:, None, None])
         with np.errstate(divide="ignore", invalid="ignore"):
-            y = (_wheel_contact_mobility(z, poles, residues, inv_mass) + track_mobility(f)
-                 + z.real[:, None, None] * slope)
-        return y[:, 0, 0] * y[:, 1, 1] - y[:, 0, 1] * y[:, 1, 0]
+            p = 1.0 / (z[:, None] - poles[None, :])
+            y = ((z[:, None] * p) @ flat).reshape(-1, 2, 2) + inv_mass / z[:, None, None]
+            dy = (-(poles[None, :] * p * p) @ flat).reshape(-1, 2, 2) \
+                - inv_mass / (z * z)[:, None, None] + slope
+            y = y + y_t + z.real[:, None, None] * slope
+        value = y[:, 0, 0] * y[:, 1, 1] - y[:, 0, 1] * y[:, 1, 0]
+        return value, (dy[:, 0, 0] * y[:, 1, 1] + y[:, 0, 0] * dy[:, 1, 1]
+                       - dy[:, 0, 1] * y[:, 1, 0] - y[:, 0, 1] * dy[:, 1, 0])
 
+    flat = residues.reshape(-1, 4)
     s = s[np.isfinite(s)]
     for _ in range(newton):
-        h = 1e-7 * np.abs(s) + 1e-6
-        value, slope = det(s), (det(s + h) - det(s - h)) / (2 * h)
+        value, slope = det_and_slope(s)
         good = np.isfinite(value) & np.isfinite(slope) & (slope != 0)
         step = np.where(good, value / np.where(good, slope, 1.0), 0.0)
         new = s - step
         # a root never crosses to the unstable side: there, halve its damping instead
         s = np.where(new.real < 0, new, 0.5 * s.real + 1j * new.imag)
+    # an eigenvalue of the realisation on a free pole that does not couple (a degenerate pair,
+    # e.g. ±n of the nonrotating wheel, leaves one combination uncoupled) is a pole of det Y,
+    # where Newton's steps are as small as at a root: such values, within 1e-3 of the pole's
+    # half-width from a free pole and with |det Y| falling away from them, are dropped
+    s = s[np.isfinite(s)]
+    nearest = np.abs(s[:, None] - poles[None, :]).argmin(axis=1) if poles.size else []
+    on_pole = (np.abs(s - poles[nearest]) < 1e-3 * np.abs(poles[nearest].real)
+               if poles.size else np.zeros(s.size, bool))
+    if on_pole.any():
+        here, _ = det_and_slope(s[on_pole])
+        away, _ = det_and_slope(s[on_pole] + 1j * np.abs(s[on_pole].real))
+        on_pole[on_pole] = ~(np.abs(here) < np.abs(away))
+    s = s[~on_pole]
     s = s[np.isfinite(s) & (s.real < 0) & (s.imag >= 2 * np.pi * lower)
           & (s.imag <= 2 * np.pi * upper)]
     s = s[np.lexsort((s.real, s.imag))]

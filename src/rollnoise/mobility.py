@@ -72,7 +72,7 @@ def check_models(models: Sequence[str]) -> list[str]:
 
 def contact_shape(modes: xr.Dataset, n: int) -> np.ndarray:
     """Physical mode shapes at the contact node (mode, direction) of signed n (−n: conj)."""
-    shape = modes["contact_shape"].sel(n=abs(int(n))).transpose("mode", "direction").values
+    shape = rotation.harmonic_values(modes, "contact_shape", n, ("mode", "direction"))
     return np.conj(shape) if n < 0 else shape
 
 
@@ -150,7 +150,7 @@ def active_modes(modes: xr.Dataset, n: int) -> np.ndarray:
     not ragged; the extra modes of the higher n lie above fmax and are not part of the model."""
     if "below_fmax" not in modes:
         return np.arange(modes.sizes["mode"])
-    return np.flatnonzero(modes["below_fmax"].sel(n=abs(int(n))).values.astype(bool))
+    return np.flatnonzero(rotation.harmonic_values(modes, "below_fmax", n).astype(bool))
 
 
 def restrict_modes(system: rotation.ModalSystem, keep: np.ndarray) -> rotation.ModalSystem:

@@ -88,13 +88,17 @@ def damping_ratio(n: int, damping: Mapping[str, float]) -> float:
 # --------------------------------------------------------------------------------------------
 # Modal matrices for a signed harmonic (paper eqs. 24, 25)
 # --------------------------------------------------------------------------------------------
-def _harmonic(modes: xr.Dataset, n: int) -> xr.Dataset:
-    stored = modes["n"].values
+def harmonic_values(modes: xr.Dataset, name: str, n: int, dims=None) -> np.ndarray:
+    """Variable ``name`` of the modes dataset at harmonic |n|, its other dimensions in stored
+    order or in ``dims``: one variable is indexed, not the whole dataset (``modes.sel(n=…)``
+    indexes every variable, ~1 ms a call)."""
+    stored = modes.indexes["n"]
     if abs(int(n)) not in stored:
         raise ValueError(f"modes: harmonic |n| = {abs(int(n))} not stored (have n = "
                          f"{stored.min()}..{stored.max()}); recompute modes with harmonics.max "
                          f"≥ {abs(int(n))}")
-    return modes.sel(n=abs(int(n)))
+    var = modes.variables[name] if dims is None else modes.variables[name].transpose("n", *dims)
+    return np.take(var.values, stored.get_loc(abs(int(n))), axis=var.dims.index("n"))
 
 
 def _signed(matrix: np.ndarray, n: int) -> np.ndarray:
@@ -110,7 +114,7 @@ def modal_mass(modes: xr.Dataset, n: int) -> np.ndarray:
 
 def natural_angular_frequencies(modes: xr.Dataset, n: int) -> np.ndarray:
     """Non-rotating natural angular frequencies ω0 = 2π f0 (rad/s) of harmonic n."""
-    return 2 * np.pi * _harmonic(modes, n)["f0"].values.astype(float)
+    return 2 * np.pi * harmonic_values(modes, "f0", n).astype(float)
 
 
 def modal_stiffness(modes: xr.Dataset, n: int) -> np.ndarray:
@@ -129,17 +133,17 @@ def modal_damping(modes: xr.Dataset, n: int, damping: Mapping[str, float] | None
 
 def modal_gyroscopic(modes: xr.Dataset, n: int) -> np.ndarray:
     """Modal gyroscopic matrix G̃ = φ_n^H G φ_n of signed harmonic n (Lagrangian, eq. 14)."""
-    return _signed(_harmonic(modes, n)["gyroscopic"].values, n)
+    return _signed(harmonic_values(modes, "gyroscopic", n), n)
 
 
 def modal_centrifugal(modes: xr.Dataset, n: int) -> np.ndarray:
     """Modal centrifugal (spin-softening) matrix B̃ = φ_n^H B φ_n (Lagrangian, eq. 14)."""
-    return _signed(_harmonic(modes, n)["centrifugal"].values, n)
+    return _signed(harmonic_values(modes, "centrifugal", n), n)
 
 
 def modal_geometric_stiffness(modes: xr.Dataset, n: int) -> np.ndarray:
     """Modal geometric stiffness K̃_g = φ_n^H K_g(n) φ_n for Ω = 1 rad/s (eq. 11)."""
-    return _signed(_harmonic(modes, n)["geometric_stiffness"].values, n)
+    return _signed(harmonic_values(modes, "geometric_stiffness", n), n)
 
 
 def frame_gyroscopic(gyroscopic: np.ndarray, mass: np.ndarray, n: int, frame: str,
