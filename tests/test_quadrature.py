@@ -199,7 +199,7 @@ def _track_function(f):
     return y
 
 
-def _ring_response(ring, mob, rule, band_set, speed, keep_modal=False):
+def _ring_response(ring, mob, rule, band_set, speed, keep_modal=False, models=None):
     wl = bands.third_octave_bands(0.005, 2.0, reference=1.0)
     ms = 1e-12 * (wl["centre"] / 0.1) ** 2
     v = speed / 3.6
@@ -207,7 +207,7 @@ def _ring_response(ring, mob, rule, band_set, speed, keep_modal=False):
          if rule.kind == "adaptive" else None)
     y = _track_function(rule.frequency)
     return ia.response_bands(mob, ring, rule, y, np.zeros_like(y), g, band_set=band_set,
-                             keep_modal=keep_modal)
+                             keep_modal=keep_modal, models=models)
 
 
 @pytest.mark.slow
@@ -236,11 +236,12 @@ def test_quadrature_ring_model_adaptive_equals_fine_uniform_to_0_02_db(ring):
     ref = _ring_response(ring, mob, fine, band_set, speed)
     names = ("contact_force", "mean_square_velocity", "point_mean_square_velocity")
 
-    def worst(rule_):
-        got = _ring_response(ring, mob, rule_, band_set, speed)
+    def worst(rule_, models=None):
+        got = _ring_response(ring, mob, rule_, band_set, speed, models=models)
         out = 0.0
         for name in names:
-            r = np.moveaxis(ref[name].values, ref[name].dims.index("band"), -1)
+            r = ref[name].sel(model=got["model"].values)
+            r = np.moveaxis(r.values, r.dims.index("band"), -1)
             a = np.moveaxis(got[name].values, got[name].dims.index("band"), -1)
             keep = 10 * np.log10(r) > 10 * np.log10(r.max(axis=-1, keepdims=True)) - 30
             out = max(out, np.abs(10 * np.log10(a[keep] / r[keep])).max())
@@ -248,6 +249,16 @@ def test_quadrature_ring_model_adaptive_equals_fine_uniform_to_0_02_db(ring):
 
     assert rule.size < 0.05 * count
     assert worst(rule) < 0.02
+    # the response stage's rules: one per group of models with the same poles, from the
+    # group's own poles and coupled poles (interaction.group_rules)
+    frequency = {"min_hz": 40.0, "max_hz": 1250.0, "grid": "adaptive"}
+    groups = ia.group_rules(frequency, mob, speed, np.append(wl["lower"], wl["upper"][-1]),
+                            _track_function)
+    assert sorted(m for g, _, _ in groups for m in g) == sorted(mb.MODELS)
+    for group, group_rule, group_bands in groups:
+        np.testing.assert_array_equal(group_bands["nominal"], band_set["nominal"])
+        assert group_rule.size < rule.size
+        assert worst(group_rule, group) < 0.02
     bent = quadrature.Quadrature(rule.frequency,
                                  rule.weight * (1 + 0.01 * np.sin(rule.frequency / 50.0)),
                                  "adaptive", rule.lower, rule.upper)

@@ -58,7 +58,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from rollnoise import bands, contact, mobility, quadrature, rail, roughness, track
+from rollnoise import bands, contact, mobility, quadrature, rail, rotation, roughness, track
 
 COMPONENTS = ("radial", "axial")
 POINTS = ("contact", "web_centre")
@@ -149,17 +149,20 @@ def wheel_outputs(modes: xr.Dataset, active: Mapping[int, np.ndarray] | None = N
     n_values = modes["n"].values.astype(int)
     surfaces = {}
     for n in n_values:
-        grams = [modes[f"surface_gram_{c}"].sel(n=n).values for c in COMPONENTS]
+        grams = [rotation.harmonic_values(modes, f"surface_gram_{c}", n, ("mode", "mode2"))
+                 for c in COMPONENTS]
         if active is not None:         # modes outside the mobility model: rows of zeros
             keep = np.zeros(len(grams[0]), bool)
             keep[active[int(n)]] = True
             grams = [np.where(keep[:, None] & keep[None, :], g, 0.0) for g in grams]
         surfaces[int(n)] = joint_gram_factor(*grams)
-    ps = modes["point_shape"]
+    point_index = [list(modes["point"].values).index(p) for p in POINTS]
+    component_index = [list(modes["component"].values).index(POINT_COMPONENT[p])
+                       for p in POINTS]
     points = {}
     for n in n_values:
-        cols = [ps.sel(n=n, point=p, component=POINT_COMPONENT[p]).values for p in POINTS]
-        points[int(n)] = np.stack(cols, axis=-1).astype(complex)
+        shape = rotation.harmonic_values(modes, "point_shape", n, ("mode", "point", "component"))
+        points[int(n)] = shape[:, point_index, component_index].astype(complex)
     areas = {c: float(modes.attrs.get(f"S_{c}", np.nan)) for c in COMPONENTS}
     return WheelOutputs(n=n_values, surfaces=surfaces, points=points, areas=areas)
 
@@ -187,6 +190,14 @@ def roughness_density(frequency, speed_kmh: float, rough: xr.Dataset,
             return roughness.band_density(frequency.frequency, *args)
         frequency = frequency.frequency
     return roughness.frequency_density(frequency, *args)
+
+
+def mobility_outputs(mob: xr.Dataset, modes: xr.Dataset) -> WheelOutputs:
+    """:func:`wheel_outputs` restricted to the modes the mobility dataset models (those below
+    fmax when it counts its poles)."""
+    active = ({abs(int(n)): mobility.active_modes(modes, int(n)) for n in mob["n"].values}
+              if "pole_count" in mob else None)
+    return wheel_outputs(modes, active)
 
 
 def analysis_bands(frequency) -> dict:
@@ -435,7 +446,7 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                    density=None, models: Sequence[str] | None = None, chunk: int = 10000,
                    keep_modal: bool = False, band_set: Mapping | None = None,
                    rail_cross_sign: float = 1.0, max_elements: int = 131_072,
-                   rail_integral=None) -> xr.Dataset:
+                   rail_integral=None, outputs: WheelOutputs | None = None) -> xr.Dataset:
     """Band-integrated contact forces and wheel mean-square velocities of every model.
 
     ``frequency``: the frequency rule, a :class:`rollnoise.quadrature.Quadrature` (nodes and
@@ -448,7 +459,8 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     the rail's ∫|α(x)|²dx per direction (vertical, lateral) at the nodes
     (:func:`rollnoise.rail.integrated_squared_receptance`) adds the rail's band ∫⟨v²⟩dx driven
     by the contact forces; a third column (|T|²/d times the vertical one,
-    :func:`rollnoise.rail.sleeper_transmissibility`) adds the sleepers' summed ⟨v²⟩. Returns
+    :func:`rollnoise.rail.sleeper_transmissibility`) adds the sleepers' summed ⟨v²⟩;
+    ``outputs``: :func:`mobility_outputs` of ``mob`` and ``modes`` if already formed. Returns
     (model, band[, n, component | point | direction]) variables,
     module doc.
     """
@@ -471,9 +483,7 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     lower, upper = band_set["lower"], band_set["upper"]
     nb = lower.size
     signed = [int(v) for v in mob["n"].values]
-    active = ({abs(n): mobility.active_modes(modes, n) for n in signed}
-              if "pole_count" in mob else None)
-    out = wheel_outputs(modes, active)
+    out = mobility_outputs(mob, modes) if outputs is None else outputs
     n_abs = sorted({abs(n) for n in signed})
     missing = [n for n in n_abs if n not in out.surfaces]
     if missing:
@@ -685,21 +695,60 @@ def wheel_response(mob: xr.Dataset, modes: xr.Dataset, rough: xr.Dataset,
                    contact_filter: xr.Dataset, params: Mapping, speed_kmh: float,
                    rule: quadrature.Quadrature | None = None, band_set: Mapping | None = None
                    ) -> xr.Dataset:
-    """The response stage of one (wheel, speed): the frequency rule of config ``frequency``
-    (:func:`rollnoise.quadrature.response_quadrature`, or ``rule`` with its ``band_set``),
-    rail and contact mobilities and the filtered roughness at its nodes, then
-    :func:`response_bands`. ``params``: config slices frequency, track, contact, material,
-    radiation."""
+    """The response stage of one (wheel, speed): the frequency rules of config ``frequency``
+    (:func:`group_rules`, or ``rule`` with its ``band_set`` for every model), rail and contact
+    mobilities and the filtered roughness at their nodes, then :func:`response_bands`.
+    ``params``: config slices frequency, track, contact, material, radiation."""
     track_mobility = track_mobility_function(params, speed_kmh)
-    if rule is None:
+    models = [str(m) for m in mob["model"].values]
+    if rule is not None:
+        rules = [(models, rule, band_set)]
+    else:
         edges = np.append(rough["wavelength_lower"].values, rough["wavelength_upper"].values[-1])
-        extra = []
-        if params["frequency"].get("grid", "adaptive") == "adaptive":
-            span, _ = quadrature.analysis_range(params["frequency"])
-            extra = [coupled_poles(mob, group[0], track_mobility, *span)
-                     for group in _model_groups(mob, [str(m) for m in mob["model"].values])]
-        rule, band_set = quadrature.response_quadrature(params["frequency"], mob, speed_kmh,
-                                                        edges, extra_poles=extra)
+        rules = group_rules(params["frequency"], mob, speed_kmh, edges, track_mobility)
+    parts, outputs = [], mobility_outputs(mob, modes)
+    for group, group_rule, group_bands in rules:
+        part = _response_on_rule(mob, modes, rough, contact_filter, params, speed_kmh, group,
+                                 group_rule, group_bands, track_mobility, outputs)
+        part["frequency_nodes"] = ("model", np.full(len(group), group_rule.size), {
+            "units": "1", "long_name": "nodes of the frequency rule the model was integrated "
+            "on (adaptive: one rule per group of models with the same poles)"})
+        parts.append(part)
+    ds = (parts[0] if len(parts) == 1 else
+          xr.concat(parts, dim="model", data_vars="minimal", coords="minimal",
+                    compat="equals", combine_attrs="override").sel(model=models))
+    ds.attrs["frequency_nodes"] = int(sum(r.size for _, r, _ in rules))
+    return ds
+
+
+def group_rules(frequency: Mapping, mob: xr.Dataset, speed_kmh: float, wavelength_edges,
+                track_mobility) -> list[tuple[list[str], quadrature.Quadrature, dict]]:
+    """(models, rule, band set) per group of models with the same poles
+    (:func:`_model_groups`): config ``frequency.grid: adaptive`` builds each group's rule from
+    its own poles and coupled poles (:func:`coupled_poles`) and the break points — a group's
+    integrand has no other poles, so nodes at the other groups' poles would buy nothing (the
+    groups' rules together hold about half the nodes of one rule for all groups on each);
+    ``uniform`` gives one grid for every model."""
+    models = [str(m) for m in mob["model"].values]
+    if frequency.get("grid", "adaptive") == "uniform":
+        rule, band_set = quadrature.response_quadrature(frequency, mob, speed_kmh,
+                                                        wavelength_edges)
+        return [(models, rule, band_set)]
+    span, _ = quadrature.analysis_range(frequency)
+    out = []
+    for group in _model_groups(mob, models):
+        extra = coupled_poles(mob, group[0], track_mobility, *span)
+        rule, band_set = quadrature.response_quadrature(frequency, mob, speed_kmh,
+                                                        wavelength_edges, models=group,
+                                                        extra_poles=[extra])
+        out.append((group, rule, band_set))
+    return out
+
+
+def _response_on_rule(mob, modes, rough, contact_filter, params, speed_kmh, models, rule,
+                      band_set, track_mobility, outputs) -> xr.Dataset:
+    """:func:`response_bands` of ``models`` on one frequency rule, with the rail and contact
+    mobilities, the filtered roughness and the rail's and sleepers' integrals at its nodes."""
     y_track = track_mobility(rule.frequency)
     density = roughness_density(rule, speed_kmh, rough, contact_filter)
     rail_integral = np.stack([rail.integrated_squared_receptance(rule.frequency,
@@ -709,9 +758,10 @@ def wheel_response(mob: xr.Dataset, modes: xr.Dataset, rough: xr.Dataset,
                 / params["track"]["support_spacing"] * rail_integral[:, 0])
     rail_integral = np.column_stack([rail_integral, sleepers])
     # Y_t holds rail + contact; response_bands adds them, so pass the sum once
+    modal = params.get("radiation", {}).get("model") == "modal"
     return response_bands(mob, modes, rule, y_track, np.zeros_like(y_track), density,
-                          band_set=band_set, rail_integral=rail_integral,
-                          keep_modal=params.get("radiation", {}).get("model") == "modal")
+                          models=models, band_set=band_set, rail_integral=rail_integral,
+                          outputs=outputs, keep_modal=modal)
 
 
 # ----------------------------------------------------------------------------- coupled poles
