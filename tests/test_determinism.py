@@ -124,9 +124,11 @@ def test_tiny_study_twice_gives_identical_results(tiny_study, tmp_path):
     results = [first / "results", second / "results"]
     files = [sorted(p.relative_to(r) for p in r.rglob("*")
                     if p.is_file() and "benchmarks" not in p.parts) for r in results]
-    assert files[0] == files[1]
+    # the shared first study may hold more (targets other tests asked for): every file of
+    # the second run must be in it
+    assert set(files[1]) <= set(files[0]), sorted(set(files[1]) - set(files[0]))
     compared = 0
-    for rel in files[0]:
+    for rel in files[1]:
         a, b = (r / rel for r in results)
         if rel.suffix == ".nc":
             x, y = datasets.read(a), datasets.read(b)

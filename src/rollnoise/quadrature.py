@@ -34,9 +34,11 @@ between poles the integrand is smooth. The frequency axis is cut into panels at
    sharp neighbour's tail is resolved in any cell. Without poles the rule is graded plain
    panels of at most ``max_width`` · f.
 
-The poles are those of every model of the job below fmax and the poles of the wheel coupled to
-rail and contact (:func:`rollnoise.interaction.coupled_poles`: where the contact spring
-dominates the track, coupled resonances are as sharp as the wheel's but shifted from them).
+The poles are those of the models integrated on the rule below fmax and the poles of their
+wheel coupled to rail and contact (:func:`rollnoise.interaction.coupled_poles`: where the
+contact spring dominates the track, coupled resonances are as sharp as the wheel's but shifted
+from them); the response stage builds one rule per group of models with the same poles
+(:func:`rollnoise.interaction.group_rules`).
 
 No node lies on a break point, so every node belongs to exactly one band (shifted or not);
 the weights of a panel sum to its length (log panels are normalised), hence a constant density
