@@ -167,25 +167,63 @@ def test_compare_swl_keeps_model_and_speed():
     assert row["lwa_db"].item() == 97.0
 
 
-@pytest.mark.workflow
-def test_study_rules_stop_if_a_stage_rule_changes_its_params(tmp_path):
-    """A variant must never silently run with the main study's values: if a stage rule's params
-    no longer match what studies.smk re-derives for a variant, the workflow stops."""
-    from workflow_helpers import copy_repo
+def _tiny_config():
+    return studies.merge_profile(yaml.safe_load((ROOT / "config/config.yaml").read_text()),
+                      yaml.safe_load((ROOT / TINY).read_text()))
 
-    repo = copy_repo(tmp_path)
-    smk = repo / "workflow/rules/mesh.smk"
-    text = text_before = smk.read_text()
-    assert 'config_slice=cfg("mesh"),' in text
-    smk.write_text(text.replace('config_slice=cfg("mesh"),',
-                                'config_slice=cfg("mesh"),\n        extra=1,'))
-    proc = snakemake(repo, "-n", "--configfile", TINY, check=False)
-    text = proc.stdout + proc.stderr
-    assert proc.returncode != 0
-    assert "rule mesh params are ['config_slice', 'extra']" in text, text[-2000:]
-    # a cfg() with another config key is followed: a variant re-derives the same slice
-    smk.write_text(text_before.replace('config_slice=cfg("mesh"),',
-                                       'config_slice=cfg("mesh", "material"),'))
-    jobs = dry_run(repo, "results/studies/web_thickness/thin/straight_web/mesh.nc",
-                   "--configfile", TINY)
-    assert [j.rule for j in jobs if j.rule == "study_mesh"] == ["study_mesh"]
+
+def _plan():
+    config = _tiny_config()
+    loaded = {name: studies.load_study(ROOT / f"tests/data/tiny/studies/{name}.tsv", config,
+                                       ROOT / "tests/data/tiny/wheels")
+              for name in ("pad_stiffness", "web_thickness", "radiation_model")}
+    return studies.StudyPlan(config, loaded, "results")
+
+
+def test_a_variant_recomputes_the_stages_whose_slice_it_changes():
+    """The plan follows the stages' config slices (rollnoise.slices): the very functions the
+    stage rules pass as params, so a variant and its rule can never disagree."""
+    plan = _plan()
+    wheel = "straight_web"
+
+    def recomputed(study, variant):
+        return {stage for stage in studies.STUDY_STAGES
+                if plan.touches(study, variant, stage, None if stage in
+                                ("track", "roughness", "contact_filter") else wheel)}
+
+    assert recomputed("pad_stiffness", "soft") == {"track", "response", "swl"}
+    assert recomputed("web_thickness", "thin") == {"profile", "mesh", "matrices", "modes",
+                                                    "rigid_body", "radiation", "response", "swl"}
+    assert recomputed("web_thickness", "base") == set()           # equals the main study
+    # the radiation model is no BEM value: the modal variant reuses the main radiation.nc
+    assert recomputed("radiation_model", "modal") == {"response", "swl"}
+    assert plan.path("radiation", "radiation_model", "modal", wheel) == \
+        f"results/{wheel}/radiation.nc"
+    assert plan.path("modes", "web_thickness", "thin", wheel) == \
+        f"results/studies/web_thickness/thin/{wheel}/modes.nc"
+    assert plan.path("profile", None, None, wheel) == f"tests/data/tiny/wheels/{wheel}.yaml"
+
+
+def test_a_changed_slice_value_is_seen_by_the_plan():
+    """Any value a stage's slice holds (here one the study tables do not name) makes a
+    variant recompute the stage: nothing is listed twice."""
+    from rollnoise.slices import SLICES
+
+    plan = _plan()
+    study = studies.Study("s", "s.tsv", {"v": {"harmonics.max": 3}},
+                          {"v": {"harmonics.max": 3}}, {"v": 2})
+    plan = studies.StudyPlan(plan.base, {"s": study})
+    assert SLICES["modes"](plan.config("s", "v"), "w") != SLICES["modes"](plan.base, "w")
+    assert plan.touches("s", "v", "modes", "w") and plan.touches("s", "v", "radiation", "w")
+    assert not plan.touches("s", "v", "mesh", "w")
+
+
+def test_every_stage_rule_takes_its_params_from_the_slices():
+    import re
+
+    from rollnoise.slices import SLICES
+
+    text = "\n".join(p.read_text() for p in (ROOT / "workflow/rules").glob("*.smk"))
+    used = re.findall(r"config_slice=(.*),", text)
+    assert used and all(re.fullmatch(r'stage_slice\("(\w+)"\)', u) for u in used), used
+    assert {re.fullmatch(r'stage_slice\("(\w+)"\)', u).group(1) for u in used} == set(SLICES)

@@ -208,6 +208,29 @@ def rigid_body_mesh_wheel(config: Mapping, wheel: str) -> str | None:
         return None
     return wheelset_wheel(config)
 
+
+def radiation_wheel(config: Mapping, wheel: str) -> str:
+    """The wheel whose ``radiation.nc`` the sound power of ``wheel`` uses: its own for modal
+    radiation (the modal radiation resistance belongs to its own modes), else
+    ``radiation.efficiencies_from`` (default: its own)."""
+    rad = config.get("radiation", {})
+    if rad.get("model", "efficiency") == "modal":
+        return wheel
+    return rad.get("efficiencies_from", {}).get(wheel, wheel)
+
+
+def borrows_efficiencies(config: Mapping, wheel: str) -> bool:
+    """Whether ``radiation.efficiencies_from`` gives ``wheel`` another wheel's efficiencies."""
+    return config.get("radiation", {}).get("efficiencies_from", {}).get(wheel, wheel) != wheel
+
+
+def own_radiation(config: Mapping, wheel: str) -> bool:
+    """The wheel's own BEM is needed: modal radiation, or no other wheel's efficiencies
+    borrowed (the wheelset's BEM is the most expensive job of the study)."""
+    modal = config.get("radiation", {}).get("model", "efficiency") == "modal"
+    return modal or not borrows_efficiencies(config, wheel)
+
+
 def _as_path(parts) -> str:
     """Dotted key of a JSON path: ('study', 'speeds_kmh', 1) -> 'study.speeds_kmh[1]'."""
     out = ""

@@ -265,6 +265,107 @@ def touches(overrides_by_variant: Mapping[str, Mapping], keys: list[str], wheel=
     return False
 
 
+# --- planning: which stages a variant recomputes, and where each of its files is ---------
+
+#: stage of a study -> the upstream stages whose files it reads ("profile": the wheel profile)
+STUDY_STAGES = {
+    "profile": (), "mesh": ("profile",), "matrices": ("mesh",), "modes": ("mesh", "matrices"),
+    "track": (), "rigid_body": ("mesh",), "radiation": ("mesh", "modes"), "roughness": (),
+    "contact_filter": ("roughness",),
+    "response": ("modes", "rigid_body", "contact_filter", "roughness"),
+    "swl": ("response", "radiation"),
+}
+#: stage -> its file, relative to a results folder
+STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
+               "matrices": "{wheel}/matrices.nc", "modes": "{wheel}/modes.nc",
+               "track": "track.nc", "rigid_body": "{wheel}/rigid_body.nc",
+               "radiation": "{wheel}/radiation.nc", "roughness": "roughness.nc",
+               "contact_filter": "contact_filter.nc", "response": "{wheel}/response/{speed}.nc",
+               "swl": "{wheel}/swl.nc"}
+
+
+class StudyPlan:
+    """The parameter studies of a config: each variant's config, the stages it recomputes and
+    the file of every stage a variant job reads.
+
+    A variant recomputes a stage when the stage's config slice (rollnoise.slices, the very
+    function its rule passes as params) differs from the main study's, when it changes the
+    wheel profile (stage ``profile``), or when it recomputes an upstream stage; every other
+    file is the main study's.
+    """
+
+    def __init__(self, config: Mapping, studies: Mapping[str, Study], results: str = "results"):
+        self.base, self.studies, self.results = config, dict(studies), results
+        self.wheels_dir = config.get("wheels_dir", "config/wheels")
+        self._configs: dict[tuple[str, str], dict] = {}
+
+    def config(self, study: str | None = None, variant: str | None = None) -> Mapping:
+        """The config of ``variant`` of ``study`` (the main config for ``None``)."""
+        if study is None:
+            return self.base
+        if (study, variant) not in self._configs:
+            self._configs[study, variant] = variant_config(
+                self.base, self.studies[study].variants[variant])
+        return self._configs[study, variant]
+
+    def _upstream_wheel(self, study, variant, stage, up, wheel):
+        """The wheel of upstream stage ``up`` of ``stage`` for ``wheel`` (None: no input)."""
+        from rollnoise.config import radiation_wheel, rigid_body_mesh_wheel
+
+        if (stage, up) == ("swl", "radiation"):
+            return radiation_wheel(self.config(study, variant), wheel)
+        if (stage, up) == ("response", "rigid_body"):
+            return rigid_body_mesh_wheel(self.config(study, variant), wheel)
+        return wheel
+
+    def touches(self, study: str, variant: str, stage: str, wheel: str | None = None) -> bool:
+        """Whether ``variant`` of ``study`` changes anything ``stage`` (for ``wheel``) reads."""
+        from rollnoise.slices import SLICES
+
+        if stage == "profile":
+            return touches({variant: self.studies[study].changes(variant)}, ["wheel"], wheel)
+        if SLICES[stage](self.config(study, variant), wheel) != SLICES[stage](self.base, wheel):
+            return True
+        for up in STUDY_STAGES[stage]:
+            up_wheel = self._upstream_wheel(study, variant, stage, up, wheel)
+            if up_wheel is None and wheel is not None:
+                continue  # a wheel stage without this input (no rigid-body file)
+            if self.touches(study, variant, up, up_wheel):
+                return True
+        return False
+
+    def path(self, stage: str, study: str | None = None, variant: str | None = None,
+             wheel: str | None = None, speed: str | None = None) -> str:
+        """The file of ``stage`` a job of ``variant`` reads: the variant's own if the variant
+        changes the stage, else the main study's (``study`` None: the main study's)."""
+        rel = STUDY_FILES[stage].format(wheel=wheel, speed=speed)
+        if study is not None and self.touches(study, variant, stage, wheel):
+            return f"{self.results}/studies/{study}/{variant}/{rel}"
+        if stage == "profile":
+            return os.path.join(self.wheels_dir, f"{wheel}.yaml")
+        return f"{self.results}/{rel}"
+
+    def compared(self, study: str, wheel: str) -> list[str]:
+        """The variants of ``study`` whose sound power of ``wheel`` is compared: all but a
+        modal-radiation variant of a wheel that borrows another wheel's efficiencies (its
+        modal radiation resistance would need the wheel's own BEM, the costliest job of a
+        study; set radiation.efficiencies_from: {} to compare it too)."""
+        from rollnoise.config import borrows_efficiencies
+
+        def modal(conf):
+            return conf["radiation"].get("model", "efficiency") == "modal"
+
+        return [v for v in self.studies[study].variants
+                if not (modal(self.config(study, v))
+                        and borrows_efficiencies(self.config(study, v), wheel))]
+
+    def comparison(self, study: str, wheels) -> list[tuple[str, str, str]]:
+        """[(variant, wheel, swl.nc)] compared for ``study``, in table order per variant."""
+        return [(v, wheel, self.path("swl", study, v, wheel))
+                for v in self.studies[study].variants for wheel in wheels
+                if v in self.compared(study, wheel)]
+
+
 # --- comparison tables (the figure is rollnoise.plots_studies) ------------------------------
 
 def _with_difference(table: pd.DataFrame, value: str, reference: str | None,

@@ -9,10 +9,7 @@ rule campbell:
     output:
         f"{RESULTS}/{{wheel}}/campbell.nc",
     params:
-        config_slice={
-            "study": {"campbell_speeds_kmh": config["study"]["campbell_speeds_kmh"]},
-            "campbell": config.get("campbell", {}),
-        },
+        config_slice=stage_slice("campbell"),
     log:
         "logs/campbell/{wheel}.log",
     benchmark:

@@ -2,9 +2,10 @@
 # and the list of final outputs of the study.
 import os
 
-from rollnoise import config as rollnoise_config
 from rollnoise.codedeps import module_closure
-from rollnoise.config import check_config
+from rollnoise.config import (check_config, own_radiation, radiation_wheel,
+                              rigid_body_mesh_wheel)
+from rollnoise.slices import SLICES
 from rollnoise.stage_checks import check_track_stage_config
 
 SRC = "src/rollnoise"
@@ -16,13 +17,34 @@ check_config(config, source=CONFIG_SOURCES)
 check_track_stage_config(config, source=CONFIG_SOURCE)
 
 
+# every wildcard of the workflow: one path component each (keeps the rules unambiguous)
 wildcard_constraints:
-    wheel="[A-Za-z0-9_-]+",  # a wheel name is one path component (keeps rules unambiguous)
+    wheel="[A-Za-z0-9_-]+",
+    speed=r"[0-9]+(\.[0-9]+)?",
+    study="[A-Za-z0-9_-]+",
+    variant=r"[A-Za-z0-9_.+-]+",
 
 
-def cfg(*keys):
-    """The slice of config named by top-level keys: a rule's params, so a change reruns it."""
-    return {key: config[key] for key in keys}
+def job_config(w):
+    """The config of a job: its study variant's (wildcards study and variant), else the study's."""
+    return PLAN.config(getattr(w, "study", None), getattr(w, "variant", None))
+
+
+def stage_slice(stage):
+    """params.config_slice of a stage rule: rollnoise.slices of the job's config and wheel (a
+    study rule inherits it and so gets its variant's slice)."""
+    return lambda w: SLICES[stage](job_config(w), getattr(w, "wheel", None))
+
+
+def stage_file(stage, w, wheel=None, speed=None):
+    """The file of ``stage`` a job reads: its variant's where the variant changes the stage,
+    else the main study's (rollnoise.studies.StudyPlan.path)."""
+    return PLAN.path(stage, getattr(w, "study", None), getattr(w, "variant", None),
+                     wheel or getattr(w, "wheel", None), speed or getattr(w, "speed", None))
+
+
+def stage_input(stage):
+    return lambda w: stage_file(stage, w)
 
 
 def code(*modules):
@@ -36,14 +58,6 @@ def wheel_file(wildcards):
     return os.path.join(config.get("wheels_dir", "config/wheels"), f"{wildcards.wheel}.yaml")
 
 
-def own_radiation(wheel):
-    """The wheel's own BEM is needed: modal radiation, or no other wheel's efficiencies borrowed
-    (radiation.efficiencies_from; the wheelset's BEM is the most expensive job of the study)."""
-    rad = config.get("radiation", {})
-    borrowed = rad.get("efficiencies_from", {}).get(wheel, wheel) != wheel
-    return rad.get("model", "efficiency") == "modal" or not borrowed
-
-
 def all_outputs():
     out = []
     for wheel in WHEELS:
@@ -53,7 +67,7 @@ def all_outputs():
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
         ]
-        if own_radiation(wheel):
+        if own_radiation(config, wheel):
             out += [f"{RESULTS}/{wheel}/radiation.nc",
                     f"{RESULTS}/figures/radiation_efficiency_{wheel}.png"]
     out += campbell_outputs()  # workflow/rules/campbell.smk
@@ -95,28 +109,11 @@ def speed_label(speed):
 
 
 
-def rigid_body_params(wheel, conf=None):
-    """Wheelset rigid-body parameters for hub-clamped wheels (none for the full wheelset) of the
-    config ``conf`` (default: the study's)."""
-    return rollnoise_config.rigid_body_params(config if conf is None else conf, wheel)
-
-
-
-def rigid_body_input(wheel, results=RESULTS):
-    """{rigid_body: the study wheelset's rigid_body.nc} if the wheel models of ``wheel`` take
+def rigid_body_input(w):
+    """{rigid_body: the wheelset's rigid_body.nc} if the wheel models of the job's wheel take
     its mass or roll inertia from the wheelset mesh (config values null), else {}."""
-    source = rollnoise_config.rigid_body_mesh_wheel(config, wheel)
-    return {"rigid_body": f"{results}/{source}/rigid_body.nc"} if source else {}
-
-
-
-def mobility_slice(wheel, conf=None):
-    """The config slice of the wheel models (mobility and response rules alike) of the config
-    ``conf`` (default: the study's; a parameter study passes its variant's)."""
-    conf = config if conf is None else conf
-    return {"study": {"models": conf["study"]["models"]}, "damping": conf["damping"],
-            "wheelset_rigid_body": rigid_body_params(wheel, conf)}
-
+    source = rigid_body_mesh_wheel(job_config(w), w.wheel)
+    return {"rigid_body": stage_file("rigid_body", w, source)} if source else {}
 
 
 def mobility_outputs():
@@ -126,32 +123,17 @@ def mobility_outputs():
 
 
 # Helpers of the track stage (rules in workflow/rules/track.smk)
-def roughness_files(wildcards):
+def roughness_files(w):
     """CSV spectra named in config roughness (inputs, so editing one reruns the stage)."""
-    r = config["roughness"]
+    r = job_config(w)["roughness"]
     files = [r["file"]] if r["spectrum"] == "file" and r.get("file") else []
     return files + ([r["wheel_file"]] if r.get("wheel_file") else [])
 
 
-def contact_filter_table(wildcards):
+def contact_filter_table(w):
     """The contact-filter table CSV named in config (an input: editing it reruns the filter)."""
-    table = config["contact"]["filter"].get("table")
+    table = job_config(w)["contact"]["filter"].get("table")
     return {"table": table} if table else {}
-
-
-# Helpers of the radiation stage (rules in workflow/rules/radiation.smk).
-# The config values the BEM reads: air, mesh density, the harmonics and the analysis range.
-# Not radiation.model: the efficiencies (eq. 36) and the modal radiation resistance come from
-# the same solve, so choosing between them reruns only the responses and the sound power.
-RADIATION_KEYS = {"radiation": ("air_density", "sound_speed", "elements_per_wavelength"),
-                  "harmonics": ("max",), "frequency": ("min_hz", "max_hz")}
-
-
-def radiation_slice(conf=None):
-    """The radiation rule's config slice of ``conf`` (default: the study's config)."""
-    conf = config if conf is None else conf
-    return {section: {key: conf[section][key] for key in keys if key in conf[section]}
-            for section, keys in RADIATION_KEYS.items()}
 
 
 # Helpers of the response stage (rules in workflow/rules/response.smk)
@@ -165,13 +147,17 @@ def figure_wheel():
     return "straight_web" if "straight_web" in WHEELS else WHEELS[0]
 
 
-def radiation_input(wildcards):
+def radiation_input(w):
     """radiation.nc of the wheel (BEM), or the user's efficiency table (config radiation.table)."""
-    table = config["radiation"].get("table")
-    source = config["radiation"].get("efficiencies_from", {}).get(wildcards.wheel, wildcards.wheel)
-    if config["radiation"].get("model", "efficiency") == "modal":
-        source = wildcards.wheel                      # modal R_n belongs to the wheel's own modes
-    return table if table else f"{RESULTS}/{source}/radiation.nc"
+    conf = job_config(w)
+    return (conf["radiation"].get("table")
+            or stage_file("radiation", w, radiation_wheel(conf, w.wheel)))
+
+
+def response_inputs(w):
+    """The responses of the job's wheel at every speed of its config (the SWL sums them)."""
+    return [stage_file("response", w, speed=speed_label(v))
+            for v in job_config(w)["study"]["speeds_kmh"]]
 
 
 def response_files(wheel):
@@ -189,3 +175,5 @@ def response_outputs():
     out += [f"{RESULTS}/figures/{name}.png" for name in SWL_FIGURES]
     return out
 
+
+include: "common_studies.smk"

@@ -3,12 +3,12 @@
 
 rule matrices:
     input:
-        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        mesh=stage_input("mesh"),
         code=code("fe"),
     output:
         f"{RESULTS}/{{wheel}}/matrices.nc",
     params:
-        config_slice=cfg("material"),
+        config_slice=stage_slice("matrices"),
     log:
         "logs/matrices/{wheel}.log",
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time

@@ -3,18 +3,16 @@
 
 rule mesh:
     input:
-        profile=wheel_file,
+        profile=stage_input("profile"),
         code=code("geometry", "mesh"),
     params:
-        config_slice=cfg("mesh"),
+        config_slice=stage_slice("mesh"),
     output:
         f"{RESULTS}/{{wheel}}/mesh.nc",
     log:
         "logs/mesh/{wheel}.log",
     benchmark:
         f"{RESULTS}/benchmarks/mesh/{{wheel}}.tsv"
-    wildcard_constraints:
-        wheel="[A-Za-z0-9_-]+",
     script:
         "../scripts/mesh.py"
 
@@ -30,7 +28,5 @@ rule figure_mesh:
         "logs/figure_mesh/{wheel}.log",
     benchmark:
         f"{RESULTS}/benchmarks/figure_mesh/{{wheel}}.tsv"
-    wildcard_constraints:
-        wheel="[A-Za-z0-9_-]+",
     script:
         "../scripts/figure_mesh.py"

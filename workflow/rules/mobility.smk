@@ -1,6 +1,6 @@
 # Mobility stage (paper eqs. 27-29, Fig 5): per (wheel, speed) pole-residue models of all
 # wheel models in one file; Fig. 5. The response job evaluates the same models of its own speed
-# in memory (rollnoise.mobility.wheel_mobility with mobility_slice(wheel)): a job of its own
+# in memory (rollnoise.mobility.wheel_mobility with rollnoise.slices.mobility): a job of its own
 # would cost about a second of interpreter start-up for 0.15-0.3 s of work. A mobility file is
 # therefore made when asked for (Fig. 5 at 350 km/h, or a target such as
 # results/straight_web/mobility/200.nc), not for every speed of the study.
@@ -10,12 +10,12 @@
 # the hub-clamped wheels' rigid-body terms unless config wheelset_rigid_body gives them.
 rule rigid_body:
     input:
-        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        mesh=stage_input("mesh"),
         code=code("fe"),
     output:
         f"{RESULTS}/{{wheel}}/rigid_body.nc",
     params:
-        config_slice=cfg("material"),
+        config_slice=stage_slice("rigid_body"),
     log:
         "logs/rigid_body/{wheel}.log",
     benchmark:
@@ -26,15 +26,13 @@ rule rigid_body:
 
 rule mobility:
     input:
-        unpack(lambda w: rigid_body_input(w.wheel)),
+        unpack(rigid_body_input),
         modes=f"{RESULTS}/{{wheel}}/modes.nc",
         code=code("mobility", "rotation"),
     output:
         f"{RESULTS}/{{wheel}}/mobility/{{speed}}.nc",
-    wildcard_constraints:
-        speed=r"[0-9]+(\.[0-9]+)?",
     params:
-        config_slice=lambda w: mobility_slice(w.wheel),
+        config_slice=stage_slice("mobility"),
     log:
         "logs/mobility/{wheel}_{speed}.log",
     # cached between workflows (--cache); Snakemake forbids benchmark: here, the log has timing

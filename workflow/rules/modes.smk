@@ -3,13 +3,13 @@
 
 rule modes:
     input:
-        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
-        matrices=f"{RESULTS}/{{wheel}}/matrices.nc",
+        mesh=stage_input("mesh"),
+        matrices=stage_input("matrices"),
         code=code("fe", "modes"),
     output:
         f"{RESULTS}/{{wheel}}/modes.nc",
     params:
-        config_slice=cfg("harmonics", "modes"),
+        config_slice=stage_slice("modes"),
     log:
         "logs/modes/{wheel}.log",
     threads: 2  # harmonics are solved in parallel processes (modes.modal_basis workers)

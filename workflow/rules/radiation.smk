@@ -4,13 +4,13 @@
 
 rule radiation:
     input:
-        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
-        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        mesh=stage_input("mesh"),
+        modes=stage_input("modes"),
         code=code("radiation", "bands"),
     output:
         f"{RESULTS}/{{wheel}}/radiation.nc",
     params:
-        config_slice=radiation_slice(),
+        config_slice=stage_slice("radiation"),
     threads: 2
     # started as soon as its modes exist: a two-core job waits for two free cores, and left to
     # the end it would hold back the SWL stage by its whole run (25 s per wheel)
@@ -19,8 +19,6 @@ rule radiation:
         "logs/radiation/{wheel}.log",
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
-    wildcard_constraints:
-        wheel="[A-Za-z0-9_-]+",
     script:
         "../scripts/radiation.py"
 
@@ -37,7 +35,5 @@ rule figure_radiation_efficiency:
         "logs/figure_radiation_efficiency/{wheel}.log",
     benchmark:
         f"{RESULTS}/benchmarks/figure_radiation_efficiency/{{wheel}}.tsv"
-    wildcard_constraints:
-        wheel="[A-Za-z0-9_-]+",
     script:
         "../scripts/figure_radiation_efficiency.py"

@@ -5,20 +5,15 @@
 
 rule response:
     input:
-        unpack(lambda w: rigid_body_input(w.wheel)),
-        modes=f"{RESULTS}/{{wheel}}/modes.nc",
-        contact_filter=f"{RESULTS}/contact_filter.nc",
-        roughness=f"{RESULTS}/roughness.nc",
+        unpack(rigid_body_input),
+        modes=stage_input("modes"),
+        contact_filter=stage_input("contact_filter"),
+        roughness=stage_input("roughness"),
         code=code("interaction", "mobility"),
     output:
         f"{RESULTS}/{{wheel}}/response/{{speed}}.nc",
-    wildcard_constraints:
-        speed=r"[0-9]+(\.[0-9]+)?",
     params:
-        config_slice=lambda w: {
-            **cfg("frequency", "track", "contact", "material"),
-            "radiation": {"model": config["radiation"].get("model", "efficiency")},
-            **mobility_slice(w.wheel)},
+        config_slice=stage_slice("response"),
     cache: True
     log:
         "logs/response/{wheel}_{speed}.log",
@@ -28,16 +23,13 @@ rule response:
 
 rule swl:
     input:
-        responses=lambda w: response_files(w.wheel),
+        responses=response_inputs,
         radiation=radiation_input,
         code=code("soundpower", "bands", "radiation"),
     output:
         f"{RESULTS}/{{wheel}}/swl.nc",
-    wildcard_constraints:
-        wheel="[A-Za-z0-9_-]+",
     params:
-        config_slice={"radiation": config["radiation"], "frequency": config["frequency"],
-                      "study": {"speeds_kmh": config["study"]["speeds_kmh"]}},
+        config_slice=stage_slice("swl"),
     log:
         "logs/swl/{wheel}.log",
     benchmark:

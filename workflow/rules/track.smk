@@ -5,7 +5,7 @@ rule track:
     input:
         code=code("track", "contact", "bands", "config", "rail"),
     params:
-        config_slice=cfg("track", "contact", "material", "frequency"),
+        config_slice=stage_slice("track"),
     output:
         f"{RESULTS}/track.nc",
     log:
@@ -21,10 +21,10 @@ rule contact_filter:
     # roughness.nc (a roughness change reruns it; speeds and wheel models never do).
     input:
         unpack(contact_filter_table),
-        roughness=f"{RESULTS}/roughness.nc",
+        roughness=stage_input("roughness"),
         code=code("contact_filter", "config"),
     params:
-        config_slice=cfg("contact", "material"),
+        config_slice=stage_slice("contact_filter"),
     output:
         f"{RESULTS}/contact_filter.nc",
     log:
@@ -40,7 +40,7 @@ rule roughness:
         spectra=roughness_files,
         code=code("roughness", "bands", "config"),
     params:
-        config_slice=cfg("roughness"),
+        config_slice=stage_slice("roughness"),
     output:
         f"{RESULTS}/roughness.nc",
     log:
@@ -55,7 +55,7 @@ rule table_track:
     input:
         code=code("track", "config"),
     params:
-        config_slice=cfg("track"),
+        config_slice=stage_slice("table_track"),
     output:
         f"{RESULTS}/tables/table01_track_parameters.csv",
     log:
