@@ -2,7 +2,7 @@
 
 import pytest
 
-from rollnoise.codedeps import imported_modules, module_closure
+from rollnoise.codedeps import imported_modules, module_closure, script_files, script_modules
 
 
 def test_import_forms():
@@ -34,3 +34,29 @@ def test_closure_is_transitive_and_ignores_names(tmp_path):
     assert module_closure(["c"], pkg) == ["c"]
     with pytest.raises(ValueError, match="no module"):
         module_closure(["missing"], pkg)
+
+
+def test_subpackages_and_scripts(tmp_path):
+    """A submodule brings its parent packages; relative imports inside a subpackage resolve
+    against it; a from-import of a submodule names the submodule, of a name its module."""
+    pkg = tmp_path / "rollnoise"
+    (pkg / "plots").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("__version__ = '0'\n")
+    (pkg / "plots/__init__.py").write_text('"""Figures."""\n')
+    (pkg / "plots/track.py").write_text("from . import style\nfrom ..bands import octave\n")
+    (pkg / "plots/style.py").write_text("import math\n")
+    (pkg / "plots/swl.py").write_text("from .style import COLOURS\n")
+    (pkg / "bands.py").write_text("import numpy\n")
+    (pkg / "fe.py").write_text("from rollnoise.plots.swl import plot\n")
+    assert module_closure(["plots.track"], pkg) == ["__init__", "bands", "plots",
+                                                    "plots.style", "plots.track"]
+    assert module_closure(["fe"], pkg) == ["__init__", "fe", "plots", "plots.style",
+                                           "plots.swl"]
+    script = tmp_path / "figure.py"
+    script.write_text("from rollnoise import plots\nfrom rollnoise.plots import track\n"
+                      "from rollnoise import __version__\nimport numpy\n")
+    assert script_modules(script, pkg) == ["__init__", "bands", "plots", "plots.style",
+                                           "plots.track"]
+    assert script_files(script, pkg)[-1] == str(pkg / "plots/track.py")
+    (tmp_path / "plain.py").write_text("import numpy\n")
+    assert script_modules(tmp_path / "plain.py", pkg) == []

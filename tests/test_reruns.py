@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from workflow_helpers import TINY, dry_run
+from workflow_helpers import ROOT, TINY, dry_run
 
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
@@ -166,7 +166,7 @@ def _loaded_modules(repo: Path, scripts: dict[str, Path]) -> dict[str, tuple[set
             "    for node in ast.parse(open(path).read()).body:\n"
             "        if isinstance(node, (ast.Import, ast.ImportFrom)):\n"
             "            exec(compile(ast.Module([node], []), path, 'exec'), {})\n"
-            "    print(' '.join(m.split('.')[1] for m in sys.modules\n"
+            "    print(' '.join(m[len('rollnoise.'):] for m in sys.modules\n"
             "                   if m.startswith('rollnoise.')) or '-')")
     unique = sorted(set(scripts.values()))
     proc = subprocess.run([sys.executable, "-c", code, *map(str, unique)], cwd=repo,
@@ -177,7 +177,7 @@ def _loaded_modules(repo: Path, scripts: dict[str, Path]) -> dict[str, tuple[set
         eager = set(line.split()) - {"-"}
         finder = modulefinder.ModuleFinder(path=[str(repo / "src")])
         finder.run_script(str(script))
-        reachable = {m.split(".")[1] for m in finder.modules if m.startswith("rollnoise.")}
+        reachable = {m[len("rollnoise."):] for m in finder.modules if m.startswith("rollnoise.")}
         per_script[script] = (eager, reachable | eager)
     out = {rule: per_script[script] for rule, script in scripts.items()}
     return out
@@ -195,8 +195,14 @@ def loaded(repo, declared):
     return _loaded_modules(repo, {rule: scripts[rule] for rule in declared})
 
 
+def _module_file(module: str) -> str:
+    """src/rollnoise/... file of a dotted module name ("plots.track": plots/track.py)."""
+    path = Path("src/rollnoise", *module.split("."))
+    return str(path / "__init__.py") if (ROOT / path).is_dir() else f"{path}.py"
+
+
 def _edit_and_dry_run(repo: Path, module: str):
-    path = repo / "src/rollnoise" / f"{module}.py"
+    path = repo / _module_file(module)
     original = path.read_bytes()
     try:
         path.write_bytes(original + b"\n# an edit that changes the file's content\n")
@@ -207,7 +213,7 @@ def _edit_and_dry_run(repo: Path, module: str):
 
 @pytest.mark.parametrize("module", ["bands", "contact", "geometry", "fe"])
 def test_module_edit_reruns_exactly_the_rules_that_import_it(repo, declared, loaded, module):
-    target = f"src/rollnoise/{module}.py"
+    target = _module_file(module)
     declaring = {rule for rule, inputs in declared.items() if target in inputs}
     eager_users = {rule for rule, (eager, _) in loaded.items() if module in eager}
     any_users = {rule for rule, (_, reachable) in loaded.items() if module in reachable}
@@ -222,8 +228,8 @@ def test_module_edit_reruns_exactly_the_rules_that_import_it(repo, declared, loa
 
 
 def test_every_script_rule_declares_datasets(declared, loaded):
-    """datasets (NetCDF writing) is declared by every rule: a deliberate over-approximation for
-    the few rules that write only CSV or PNG (an edit of the file format reruns the study)."""
+    """datasets (NetCDF writing) is declared by every rule whose script loads it (the code
+    inputs are derived from the scripts' imports, rollnoise.codedeps)."""
     assert {rule for rule, (eager, _) in loaded.items() if "datasets" in eager} <= \
         {rule for rule, inputs in declared.items() if "src/rollnoise/datasets.py" in inputs}
 

@@ -10,7 +10,7 @@ rule archive:
     input:
         targets=all_outputs() + study_outputs(),
         lock="requirements.lock",
-        code=code("archive"),
+        code=code_of("scripts/archive.py"),
     params:
         config=config,
     output:

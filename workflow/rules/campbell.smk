@@ -5,7 +5,7 @@
 rule campbell:
     input:
         modes=f"{RESULTS}/{{wheel}}/modes.nc",
-        code=code("rotation"),
+        code=code_of("scripts/campbell.py"),
     output:
         f"{RESULTS}/{{wheel}}/campbell.nc",
     params:
@@ -21,7 +21,7 @@ rule campbell:
 rule critical_speeds_table:
     input:
         campbell=expand(f"{RESULTS}/{{wheel}}/campbell.nc", wheel=WHEELS),
-        code=code("rotation"),
+        code=code_of("scripts/critical_speeds_table.py"),
     output:
         f"{RESULTS}/tables/critical_speeds.csv",
     params:
@@ -37,7 +37,7 @@ rule critical_speeds_table:
 rule fig_campbell:
     input:
         campbell=f"{RESULTS}/{{wheel}}/campbell.nc",
-        code=code("plots_rotation"),
+        code=code_of("scripts/fig_rotation.py"),
     output:
         report(f"{RESULTS}/figures/campbell_{{wheel}}.png",
                caption="../report/campbell.rst", category="Rotation"),
@@ -54,7 +54,7 @@ rule fig_campbell:
 rule fig02_frequency_shift_gyroscopic:
     input:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
-        code=code("plots_rotation"),
+        code=code_of("scripts/fig_rotation.py"),
     output:
         report(f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
                caption="../report/fig02.rst", category="Rotation"),
@@ -71,7 +71,7 @@ rule fig02_frequency_shift_gyroscopic:
 rule fig03_frequency_shift_stress_stiffening:
     input:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
-        code=code("plots_rotation"),
+        code=code_of("scripts/fig_rotation.py"),
     output:
         report(f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
                caption="../report/fig03.rst", category="Rotation"),
@@ -88,7 +88,7 @@ rule fig03_frequency_shift_stress_stiffening:
 rule fig04_wheelset_modes_n0_n1:
     input:
         campbell=f"{RESULTS}/wheelset/campbell.nc",
-        code=code("plots_rotation"),
+        code=code_of("scripts/fig_rotation.py"),
     output:
         report(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
                caption="../report/fig04.rst", category="Rotation"),
@@ -105,7 +105,7 @@ rule fig04_wheelset_modes_n0_n1:
 rule results_rotation:
     input:
         campbell=expand(f"{RESULTS}/{{wheel}}/campbell.nc", wheel=WHEELS),
-        code=code("rotation"),
+        code=code_of("scripts/results_rotation.py"),
     output:
         f"{RESULTS}/reports/results_rotation.md",
     params:

@@ -2,7 +2,7 @@
 # and the list of final outputs of the study.
 import os
 
-from rollnoise.codedeps import module_closure
+from rollnoise.codedeps import script_files
 from rollnoise.config import (check_config, own_radiation, radiation_wheel,
                               rigid_body_mesh_wheel)
 from rollnoise.slices import SLICES
@@ -47,11 +47,11 @@ def stage_input(stage):
     return lambda w: stage_file(stage, w)
 
 
-def code(*modules):
-    """Library modules a rule uses, closed over their imports (rollnoise.codedeps), as its
-    inputs, so that editing any module the rule reaches reruns it. List only the modules the
-    script imports directly (datasets is always included, as scripts write with it)."""
-    return [f"{SRC}/{m}.py" for m in module_closure((*modules, "datasets"), SRC)]
+def code_of(script):
+    """The library files a rule's script (path relative to workflow/) reaches: its rollnoise
+    imports, closed over theirs (rollnoise.codedeps), as the rule's inputs, so that editing
+    a module reruns exactly the rules whose scripts import it."""
+    return script_files(f"workflow/{script}", SRC)
 
 
 def wheel_file(wildcards):

@@ -4,7 +4,7 @@
 rule matrices:
     input:
         mesh=stage_input("mesh"),
-        code=code("fe"),
+        code=code_of("scripts/matrices.py"),
     output:
         f"{RESULTS}/{{wheel}}/matrices.nc",
     params:

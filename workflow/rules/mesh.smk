@@ -4,7 +4,7 @@
 rule mesh:
     input:
         profile=stage_input("profile"),
-        code=code("geometry", "mesh"),
+        code=code_of("scripts/mesh.py"),
     params:
         config_slice=stage_slice("mesh"),
     output:
@@ -20,7 +20,7 @@ rule mesh:
 rule figure_mesh:
     input:
         mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
-        code=code("plots"),
+        code=code_of("scripts/figure_mesh.py"),
     output:
         report(f"{RESULTS}/figures/mesh_{{wheel}}.png", caption="../report/mesh.rst",
                category="Mesh"),

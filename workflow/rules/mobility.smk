@@ -11,7 +11,7 @@
 rule rigid_body:
     input:
         mesh=stage_input("mesh"),
-        code=code("fe"),
+        code=code_of("scripts/rigid_body.py"),
     output:
         f"{RESULTS}/{{wheel}}/rigid_body.nc",
     params:
@@ -28,7 +28,7 @@ rule mobility:
     input:
         unpack(rigid_body_input),
         modes=f"{RESULTS}/{{wheel}}/modes.nc",
-        code=code("mobility", "rotation"),
+        code=code_of("scripts/mobility.py"),
     output:
         f"{RESULTS}/{{wheel}}/mobility/{{speed}}.nc",
     params:
@@ -45,7 +45,7 @@ rule fig05_mobilities:
     input:
         mobility=f"{RESULTS}/straight_web/mobility/350.nc",
         track=f"{RESULTS}/track.nc",
-        code=code("mobility", "plots_rotation"),
+        code=code_of("scripts/fig_mobility.py"),
     output:
         report(f"{RESULTS}/figures/fig05_mobilities.png", caption="../report/fig05.rst",
                category="Mobility"),

@@ -5,7 +5,7 @@ rule modes:
     input:
         mesh=stage_input("mesh"),
         matrices=stage_input("matrices"),
-        code=code("fe", "modes"),
+        code=code_of("scripts/modes.py"),
     output:
         f"{RESULTS}/{{wheel}}/modes.nc",
     params:
@@ -22,7 +22,7 @@ rule modes:
 rule natural_frequency_table:
     input:
         modes=f"{RESULTS}/{{wheel}}/modes.nc",
-        code=code("fe", "modes"),
+        code=code_of("scripts/natural_frequency_table.py"),
     output:
         f"{RESULTS}/tables/natural_frequencies_{{wheel}}.csv",
     log:
@@ -37,7 +37,7 @@ rule figure_mode_shapes:
     input:
         mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
         modes=f"{RESULTS}/{{wheel}}/modes.nc",
-        code=code("plots"),
+        code=code_of("scripts/figure_mode_shapes.py"),
     output:
         report(f"{RESULTS}/figures/mode_shapes_{{wheel}}.png",
                caption="../report/mode_shapes.rst", category="Modes"),

@@ -6,7 +6,7 @@ rule radiation:
     input:
         mesh=stage_input("mesh"),
         modes=stage_input("modes"),
-        code=code("radiation", "bands"),
+        code=code_of("scripts/radiation.py"),
     output:
         f"{RESULTS}/{{wheel}}/radiation.nc",
     params:
@@ -26,7 +26,7 @@ rule radiation:
 rule figure_radiation_efficiency:
     input:
         radiation=f"{RESULTS}/{{wheel}}/radiation.nc",
-        code=code("plots_radiation"),
+        code=code_of("scripts/figure_radiation_efficiency.py"),
     output:
         report(f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
                caption="../report/radiation_efficiency.rst", category="Radiation",

@@ -9,7 +9,7 @@ rule response:
         modes=stage_input("modes"),
         contact_filter=stage_input("contact_filter"),
         roughness=stage_input("roughness"),
-        code=code("interaction", "mobility"),
+        code=code_of("scripts/response.py"),
     output:
         f"{RESULTS}/{{wheel}}/response/{{speed}}.nc",
     params:
@@ -25,7 +25,7 @@ rule swl:
     input:
         responses=response_inputs,
         radiation=radiation_input,
-        code=code("soundpower", "bands", "radiation"),
+        code=code_of("scripts/swl.py"),
     output:
         f"{RESULTS}/{{wheel}}/swl.nc",
     params:
@@ -41,7 +41,7 @@ rule swl:
 rule swl_study:
     input:
         swl=expand(f"{RESULTS}/{{wheel}}/swl.nc", wheel=WHEELS),
-        code=code("soundpower"),
+        code=code_of("scripts/swl_study.py"),
     output:
         swl=f"{RESULTS}/swl.nc",
         overall=f"{RESULTS}/tables/overall_swl.csv",
@@ -65,7 +65,7 @@ SWL_FIGURES = ["fig06_swl_spectra", "fig07_swl_difference_bands",
 rule figure_swl:
     input:
         swl=f"{RESULTS}/swl.nc",
-        code=code("plots_swl", "soundpower"),
+        code=code_of("scripts/figure_swl.py"),
     output:
         report(f"{RESULTS}/figures/{{figure}}.png", category="Sound power",
                caption="../report/sound_power.rst"),
@@ -84,7 +84,7 @@ rule figure_frames_velocity:
         responses=lambda w: [f"{RESULTS}/{figure_wheel()}/response/{speed_label(v)}.nc"
                              for v in (speeds_present([80, 350]) or
                                        config["study"]["speeds_kmh"][-1:])],
-        code=code("plots_swl", "soundpower"),
+        code=code_of("scripts/figure_swl.py"),
     output:
         report(f"{RESULTS}/figures/fig11_frames_velocity.png", category="Sound power",
                caption="../report/sound_power.rst"),
@@ -101,7 +101,7 @@ rule figure_contact_forces:
         responses=lambda w: [f"{RESULTS}/{figure_wheel()}/response/{speed_label(v)}.nc"
                              for v in (speeds_present([350]) or
                                        config["study"]["speeds_kmh"][-1:])],
-        code=code("plots_swl", "soundpower"),
+        code=code_of("scripts/figure_swl.py"),
     output:
         report(f"{RESULTS}/figures/contact_forces_350.png", category="Sound power",
                caption="../report/sound_power.rst"),
@@ -116,7 +116,7 @@ rule figure_contact_forces:
 rule results_report:
     input:
         swl=f"{RESULTS}/swl.nc",
-        code=code("soundpower", "results_report", "plots_swl"),
+        code=code_of("scripts/results_report.py"),
     output:
         f"{RESULTS}/results.md",
     params:

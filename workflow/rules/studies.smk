@@ -6,7 +6,7 @@
 rule study_profile:
     input:
         profile=wheel_file,
-        code=code("studies"),
+        code=code_of("scripts/study_profile.py"),
     params:
         overrides=lambda w: rollnoise_studies.profile_overrides(
             STUDIES[w.study].changes(w.variant), w.wheel),
@@ -64,7 +64,7 @@ use rule swl as study_swl with:
 rule study_table:
     input:
         datasets=lambda w: [f for _, _, f in study_comparison(w.study)],
-        code=code("studies"),
+        code=code_of("scripts/study_table.py"),
     params:
         entries=lambda w: [[v, wh] for v, wh, _ in study_comparison(w.study)],
         study=lambda w: study_info(w.study),
@@ -83,7 +83,7 @@ rule study_figure:
     input:
         table=f"{RESULTS}/studies/{{study}}/comparison.csv",
         bands=f"{RESULTS}/studies/{{study}}/bands.csv",
-        code=code("plots_studies"),
+        code=code_of("scripts/study_figure.py"),
     output:
         report(f"{RESULTS}/studies/{{study}}/figures/comparison.png",
                caption="../report/study_comparison.rst", category="Parameter studies",

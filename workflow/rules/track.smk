@@ -3,7 +3,7 @@
 
 rule track:
     input:
-        code=code("track", "contact", "bands", "config", "rail"),
+        code=code_of("scripts/track.py"),
     params:
         config_slice=stage_slice("track"),
     output:
@@ -22,7 +22,7 @@ rule contact_filter:
     input:
         unpack(contact_filter_table),
         roughness=stage_input("roughness"),
-        code=code("contact_filter", "config"),
+        code=code_of("scripts/contact_filter.py"),
     params:
         config_slice=stage_slice("contact_filter"),
     output:
@@ -38,7 +38,7 @@ rule contact_filter:
 rule roughness:
     input:
         spectra=roughness_files,
-        code=code("roughness", "bands", "config"),
+        code=code_of("scripts/roughness.py"),
     params:
         config_slice=stage_slice("roughness"),
     output:
@@ -53,7 +53,7 @@ rule roughness:
 
 rule table_track:
     input:
-        code=code("track", "config"),
+        code=code_of("scripts/table_track.py"),
     params:
         config_slice=stage_slice("table_track"),
     output:
@@ -69,7 +69,7 @@ rule table_track:
 rule figure_track_mobility:
     input:
         track=f"{RESULTS}/track.nc",
-        code=code("plots_track", "contact"),
+        code=code_of("scripts/figure_track.py"),
     output:
         report(f"{RESULTS}/figures/track_mobility.png", caption="../report/track_mobility.rst",
                category="Track"),
@@ -84,7 +84,7 @@ rule figure_track_mobility:
 rule figure_track_decay:
     input:
         track=f"{RESULTS}/track.nc",
-        code=code("plots_track"),
+        code=code_of("scripts/figure_track.py"),
     output:
         report(f"{RESULTS}/figures/track_decay_rate.png", caption="../report/track_decay.rst",
                category="Track"),
@@ -99,7 +99,7 @@ rule figure_track_decay:
 rule figure_contact_filter:
     input:
         contact_filter=f"{RESULTS}/contact_filter.nc",
-        code=code("plots_track"),
+        code=code_of("scripts/figure_track.py"),
     output:
         report(f"{RESULTS}/figures/contact_filter.png", caption="../report/contact_filter.rst",
                category="Track"),
@@ -115,7 +115,7 @@ rule figure_roughness:
     input:
         roughness=f"{RESULTS}/roughness.nc",
         contact_filter=f"{RESULTS}/contact_filter.nc",
-        code=code("plots_track", "contact"),
+        code=code_of("scripts/figure_track.py"),
     output:
         report(f"{RESULTS}/figures/roughness.png", caption="../report/roughness.rst",
                category="Track"),
