@@ -8,7 +8,8 @@ PYTHONPATH. Every ``.nc`` file of either tree must exist in the other with the s
 dims, dtypes, values (bitwise, NaN-aware) and attributes; of the dataset attributes only the
 provenance of the run itself is left out (``created``, ``git_commit``, and the SHA-256 of the
 input files in ``inputs``, which change with the upstream ``created``; the input paths are
-compared). Tables and reports (``.csv``, ``.md``) must be byte-identical. Exit status 0 when
+compared). Tables and reports (``.csv``, ``.md``) must be byte-identical but for the commit a
+report names. Exit status 0 when
 everything matches, 1 with one line per difference otherwise.
 """
 
@@ -17,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -29,6 +31,8 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = "tests/data/tiny/config.yaml"
 #: dataset attributes that describe the run, not the result
 RUN_ATTRS = ("created", "git_commit", "inputs")
+#: the commit a report names (results.md), the one run attribute of the text outputs
+RUN_TEXT = re.compile(rb"\(git (?:[0-9a-f]{7,40}|unknown)")
 
 
 def copy_working_tree(dst: Path) -> Path:
@@ -111,7 +115,7 @@ def compare(ref: Path, new: Path) -> tuple[int, list[str]]:
         a, b = ref / "results" / rel, new / "results" / rel
         if rel.suffix == ".nc":
             problems += [f"{rel}: {p}" for p in compare_datasets(a, b)]
-        elif a.read_bytes() != b.read_bytes():
+        elif RUN_TEXT.sub(b"(git", a.read_bytes()) != RUN_TEXT.sub(b"(git", b.read_bytes()):
             problems.append(f"{rel}: content differs")
     return len(both), problems
 
