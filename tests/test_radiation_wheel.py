@@ -201,7 +201,7 @@ def test_contracted_operators_equal_element_local_ones(mesh, monkeypatch):
     regular-rule share) equals the element-local operators; small row chunks make the chunks'
     φ point counts differ (a special-pair correction computed with another φ count is off by
     ~1e-8 there)."""
-    monkeypatch.setattr(rad, "_ROW_CHUNK", 300_000)
+    monkeypatch.setattr(rad.solver, "_ROW_CHUNK", 300_000)
     f = 3000.0
     b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))
     problem = rad.RadiationProblem(b, f)

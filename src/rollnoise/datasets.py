@@ -114,6 +114,16 @@ def check_labels(ds: xr.Dataset, name: str = "dataset") -> None:
 MISSING_MEANING = "missing_meaning"
 
 
+def variable(dims, data, long_name: str, units: str, missing: str | None = None, **attrs):
+    """``(dims, data, attrs)`` of a labelled data variable for :class:`xarray.Dataset`:
+    ``long_name``, ``units``, any further ``attrs`` and, with ``missing``, the meaning of its
+    NaN values (:data:`MISSING_MEANING`; :func:`write` refuses NaN otherwise)."""
+    attrs = {"long_name": long_name, "units": units, **attrs}
+    if missing:
+        attrs[MISSING_MEANING] = missing
+    return dims, data, attrs
+
+
 def check_finite(ds: xr.Dataset, name: str = "dataset") -> None:
     """Raise ``ValueError`` naming the variables that hold NaN or inf (float/complex), except
     those whose attrs declare :data:`MISSING_MEANING`."""

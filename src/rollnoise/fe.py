@@ -28,6 +28,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
 
+from rollnoise.gauss import gauss_legendre
+
 TWO_PI = 2.0 * np.pi
 COMPONENTS = ("radial", "circumferential", "axial")
 CHUNK = 1024  # elements per vectorised block (bounds memory: ~CHUNK*9*24*24*8 B per array)
@@ -73,11 +75,6 @@ class Material:
 # --------------------------------------------------------------------------------------------
 # Reference elements and quadrature
 # --------------------------------------------------------------------------------------------
-def gauss_legendre(order: int) -> tuple[np.ndarray, np.ndarray]:
-    """1D Gauss–Legendre points and weights on [−1, 1]."""
-    return np.polynomial.legendre.leggauss(order)
-
-
 def gauss_quad(order: int = 3) -> tuple[np.ndarray, np.ndarray]:
     """Tensor Gauss rule on [−1, 1]²: points (g, 2), weights (g,). Exact to degree 2·order−1."""
     x, w = gauss_legendre(order)

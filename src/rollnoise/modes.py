@@ -20,7 +20,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import xarray as xr
 
-from rollnoise import fe
+from rollnoise import datasets, fe
+from rollnoise.gauss import gauss_legendre
 
 LABELS = np.array(fe.COMPONENTS)
 RADIAL_TAGS = ("tread",)
@@ -125,7 +126,7 @@ def surface_operator(mesh: xr.Dataset, tags, n_dof: int, order: int = 4):
     values = np.asarray(mesh["edge_tag"].attrs["flag_values"]).tolist()
     codes = [values[meanings.index(t)] for t in tags if t in meanings]
     edges = mesh["boundary_edges"].values[np.isin(mesh["edge_tag"].values, codes)]
-    s, w = fe.gauss_legendre(order)
+    s, w = gauss_legendre(order)
     N = np.stack([s * (s - 1) / 2, s * (s + 1) / 2, 1 - s**2], axis=1)  # (q, 3)
     dN = np.stack([s - 0.5, s + 0.5, -2 * s], axis=1)
     r, z = mesh["r"].values[edges], mesh["z"].values[edges]  # (edge, 3)
@@ -346,8 +347,7 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
     circles[label != "axial"] = -1
     below = out["f0"] < fmax
 
-    def var(dims, data, long_name, units, **extra):
-        return dims, data, {"long_name": long_name, "units": units, **extra}
+    var = datasets.variable
 
     nm, nmm = ("n", "mode"), ("n", "mode", "mode2")
     ds = xr.Dataset(

@@ -51,11 +51,11 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import cache
 
 import numpy as np
 
 from rollnoise import bands
+from rollnoise.gauss import gauss_legendre
 
 GRIDS = ("adaptive", "uniform")
 #: default adaptive parameters (config ``frequency.adaptive``)
@@ -170,15 +170,6 @@ def uniform_grid_quadrature(grid) -> Quadrature:
     step = bands._uniform_step(grid)
     return Quadrature(grid, np.full(grid.size, step), "uniform", grid[0] - 0.5 * step,
                       grid[-1] + 0.5 * step, step)
-
-
-@cache
-def gauss_legendre(order: int) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss–Legendre nodes and weights on [−1, 1] (read-only arrays)."""
-    x, w = np.polynomial.legendre.leggauss(int(order))
-    x.flags.writeable = False
-    w.flags.writeable = False
-    return x, w
 
 
 def peaks(poles, merge: float = 0.01) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,537 @@
+"""The axi-harmonic BEM solver: element quadrature with singular and near-singular rules, the
+integral operators, CHIEF rings, far-field operators and :class:`RadiationProblem`
+(pressure, power and radiation efficiency of given normal velocities; docs/bem.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+import scipy.special
+
+from rollnoise.gauss import gauss_legendre
+from rollnoise.radiation.elements import (
+    Boundary,
+    _gauss01,
+    as_boundary,
+    element_lengths,
+    element_points,
+)
+from rollnoise.radiation.kernels import (
+    _ring_kernels_nt,
+    bessel_j_orders,
+    phi_points,
+    static_ring_kernels,
+)
+
+AIR_DENSITY = 1.2
+SOUND_SPEED = 343.0
+_ROW_CHUNK = 4_000_000  # (rows × elements × Gauss × φ) per assembly chunk
+
+
+# ----------------------------------------------------------------------------- assembly
+def _nearest_xi(X, px, pz, n_samples=41):
+    """Parameter ξ* of the point of each element nearest each row point, and the distance.
+
+    X (E, 3, 2); px, pz (M,). Returns ξ* (M, E) and distance (M, E) from 41 samples per element.
+    """
+    xs = np.linspace(-1.0, 1.0, n_samples)
+    yr, yz, _, _, _, _ = element_points(X, xs)  # (E, S)
+    xi = np.empty((px.size, X.shape[0]))
+    dist = np.empty_like(xi)
+    block = max(1, 20_000 // yr.size)  # rows per block: (block × E × S) stays in cache
+    for a in range(0, px.size, block):
+        s = slice(a, a + block)
+        d2 = (px[s, None, None] - yr[None]) ** 2 + (pz[s, None, None] - yz[None]) ** 2
+        j = np.argmin(d2, axis=-1)
+        xi[s] = xs[j]
+        dist[s] = np.sqrt(np.take_along_axis(d2, j[..., None], -1)[..., 0])
+    return xi, dist
+
+
+def _special_rule(xi_star, n_side):
+    """Split-at-ξ* rule with the cubic map ξ = ξ* + (±1 − ξ*)u³ (docs/bem.md, singular integrals).
+
+    xi_star (P,) → ξ (P, 2 n_side), weights (P, 2 n_side) on [−1, 1]. The Jacobian 3u²
+    cancels a logarithmic singularity at ξ*.
+    """
+    u, wu = _gauss01(n_side)
+    lo = (-1.0 - xi_star)[:, None]
+    hi = (1.0 - xi_star)[:, None]
+    x0 = xi_star[:, None]
+    xi = np.concatenate([x0 + lo * u ** 3, x0 + hi * u ** 3], axis=1)
+    w = np.concatenate([-lo * 3 * u ** 2 * wu, hi * 3 * u ** 2 * wu], axis=1)
+    # ξ* at an end: one side of length 2 with all 2 n_side points
+    u2, wu2 = _gauss01(2 * n_side)
+    end = np.abs(xi_star) > 1.0 - 1e-12
+    side = np.where(xi_star > 0, -2.0, 2.0)[:, None]
+    xi_end = np.clip(x0, -1, 1) + side * u2 ** 3
+    w_end = 2.0 * 3 * u2 ** 2 * wu2 + 0 * side
+    return np.where(end[:, None], xi_end, xi), np.where(end[:, None], w_end, w)
+
+
+@dataclass
+class _Operators:
+    H: np.ndarray  # (N+1, rows, E, 3) ∫ H_n N_a r′ ds′
+    G: np.ndarray  # (N+1, rows, E, 3) ∫ G_n N_a r′ ds′
+    c_static: np.ndarray  # (rows,) 1 + ∫ H_0^s r′ ds′
+
+
+@dataclass
+class _Quadrature:
+    """Frequency-independent quadrature of collocation rows × elements (:func:`element_quadrature`).
+
+    Regular pairs: ``n_gauss`` Gauss points per element (``gr``… (E, g), weights ``wreg``
+    (E, g, 3) = w |dy/dξ| r′ N_a) and their static kernels ``g0``, ``h0`` (rows, E, g). Special
+    pairs (``im``, ``ie``) (P,): split rule at ξ*, points ``sr``… (P, q), weights ``wsp``
+    (P, q, 3), static kernels ``g0_sp``, ``h0_sp`` (P, q). ``c_static`` (rows,) = 1 + ∫H_0^s r′ds′.
+    """
+
+    row_r: np.ndarray
+    row_z: np.ndarray
+    n_gauss: int
+    gr: np.ndarray
+    gz: np.ndarray
+    gnr: np.ndarray
+    gnz: np.ndarray
+    wreg: np.ndarray
+    g0: np.ndarray
+    h0: np.ndarray
+    im: np.ndarray
+    ie: np.ndarray
+    sr: np.ndarray
+    sz: np.ndarray
+    snr: np.ndarray
+    snz: np.ndarray
+    wsp: np.ndarray
+    g0_sp: np.ndarray
+    h0_sp: np.ndarray
+    c_static: np.ndarray
+    nodal_weights: scipy.sparse.csr_matrix  # (E·g, node): Σ_a wreg[e, g, a] at node of (e, a)
+
+
+def element_quadrature(boundary: Boundary, row_r, row_z, row_node, *, n_gauss: int = 4,
+                       n_side: int = 16, near_factor: float = 1.5) -> _Quadrature:
+    """Quadrature points, weights, static kernels and C_static of rows × elements (no k).
+
+    Rows on an element use the split rule at their local node (log singularity), rows closer than
+    ``near_factor`` element lengths at the nearest point; all other pairs ``n_gauss`` Gauss points.
+    """
+    X = boundary.coordinates()
+    E = boundary.n_elements
+    lengths = element_lengths(boundary)
+    xg, wg = gauss_legendre(n_gauss)
+    gr, gz, gj, gnr, gnz, gN = element_points(X, xg)  # (E, g)
+    wreg = (wg * gj * gr)[..., None] * gN  # (E, g, 3)
+    g0, h0 = static_ring_kernels(row_r[:, None, None], row_z[:, None, None], gr, gz, gnr, gnz)
+    cstat = 1.0 + np.einsum("meq,eq->m", h0, wreg.sum(-1))
+
+    # special pairs: singular (row node on the element) and near-singular
+    xi_star, dist = _nearest_xi(X, row_r, row_z)
+    on_elem = (row_node[:, None, None] >= 0) & (boundary.elements[None] == row_node[:, None, None])
+    singular = on_elem.any(-1)
+    local = np.argmax(on_elem, axis=-1)
+    xi_star = np.where(singular, np.array([-1.0, 0.0, 1.0])[local], xi_star)
+    special = singular | (dist < near_factor * lengths[None])
+    im, ie = np.nonzero(special)
+    xi, w = _special_rule(xi_star[im, ie], n_side)  # (P, q)
+    sr, sz, sj, snr, snz, sN = element_points(X[ie], xi)
+    wsp = (w * sj * sr)[..., None] * sN  # (P, q, 3)
+    g0_sp, h0_sp = static_ring_kernels(row_r[im, None], row_z[im, None], sr, sz, snr, snz)
+    c_new = np.einsum("pq,pq->p", h0_sp, wsp.sum(-1))
+    c_old = np.einsum("pq,pq->p", h0[im, ie], wreg[ie].sum(-1))
+    np.add.at(cstat, im, c_new - c_old)  # replace their regular-rule share of C_static
+    cols = boundary.elements[:, None, :].repeat(n_gauss, 1)  # (E, g, 3)
+    nodal = scipy.sparse.csr_matrix(
+        (wreg.ravel(), (np.repeat(np.arange(E * n_gauss), 3), cols.ravel())),
+        shape=(E * n_gauss, boundary.n_nodes))  # duplicates (none here) would be summed
+    return _Quadrature(row_r, row_z, n_gauss, gr, gz, gnr, gnz, wreg, g0, h0, im, ie, sr, sz,
+                       snr, snz, wsp, g0_sp, h0_sp, cstat, nodal)
+
+
+def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_max: int, *,
+                       n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
+                       n_phi: int | None = None, contract=None,
+                       quadrature: _Quadrature | None = None) -> _Operators:
+    """Element integrals ∫_e H_n N_a r′ds′, ∫_e G_n N_a r′ds′ for rows (ring points) × elements.
+
+    ``row_node`` (rows,) is the boundary node index of each row (−1 for interior CHIEF rings):
+    rows on an element use the split rule at their local node (log singularity); rows closer than
+    ``near_factor`` element lengths use it at the nearest point; all other pairs ``n_gauss``
+    Gauss points. Also returns C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature.
+    ``quadrature`` (from :func:`element_quadrature` for the same rows and options) skips the
+    frequency-independent part.
+
+    ``contract = (orders (K,), q (K, element·3, rhs))`` saves memory and time: H is then
+    assembled to nodes, H (N+1, rows, node), and G is returned applied to q, G (K, rows, rhs)
+    with G[k] = ∫G_{orders[k]} q_k; neither element-local array is stored.
+    """
+    quad = quadrature or element_quadrature(boundary, row_r, row_z, row_node, n_gauss=n_gauss,
+                                            n_side=n_side, near_factor=near_factor)
+    g = quad.n_gauss
+    E = boundary.n_elements
+    M = row_r.size
+    N1 = n_max + 1
+    # φ points per row chunk: the phase k(R* − ρ) ≤ 2k min(r, r′) ≤ 2kr of the row
+    n_phi_max = n_phi or phi_points(k, 2 * row_r.max(), n_max)
+    if contract is None:
+        Hloc = np.empty((N1, M, E, 3), complex)
+        Gloc = np.empty((N1, M, E, 3), complex)
+    else:
+        orders, qv = contract
+        orders = np.asarray(orders)
+        K, rhs = len(orders), qv.shape[-1]
+        all_orders = np.array_equal(orders, np.arange(N1))
+        # G applied to q at the Gauss points: Wq[k, (e, g), r] = Σ_a wreg[e, g, a] q_k[e, a, r]
+        Wq = np.einsum("ega,kear->kegr", quad.wreg, qv.reshape(K, E, 3, rhs)).reshape(
+            K, E * g, rhs)
+        Hloc = np.zeros((N1, M, boundary.n_nodes), complex)  # nodal H
+        Gloc = np.zeros((K, M, rhs), complex)  # G applied to q
+    im, ie = quad.im, quad.ie
+    P = im.size
+    reg_G = np.empty((N1, P, g), complex)  # regular-rule kernels of the special pairs
+    reg_H = np.empty((N1, P, g), complex)
+    order = np.argsort(row_r)
+    rank = np.empty(M, int)
+    rank[order] = np.arange(M)
+    rows_per_chunk = max(1, _ROW_CHUNK // (E * g * n_phi_max))
+    # kernels of one row chunk, reused (fresh arrays would page-fault on every chunk)
+    buf_G, buf_H = (np.empty((N1, min(rows_per_chunk, M) * E * g), complex) for _ in range(2))
+    for a in range(0, M, rows_per_chunk):
+        s = order[a:a + rows_per_chunk]
+        m = s.size
+        shape = (m, E, g)
+        G, H = _ring_kernels_nt(
+            np.broadcast_to(row_r[s, None, None], shape).ravel(),
+            np.broadcast_to(row_z[s, None, None], shape).ravel(),
+            np.broadcast_to(quad.gr, shape).ravel(), np.broadcast_to(quad.gz, shape).ravel(),
+            np.broadcast_to(quad.gnr, shape).ravel(), np.broadcast_to(quad.gnz, shape).ravel(),
+            k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max),
+            quad.g0[s].ravel(), quad.h0[s].ravel(),
+            out=(buf_G[:, :m * E * g], buf_H[:, :m * E * g]))
+        G, H = G.reshape(N1, m, E, g), H.reshape(N1, m, E, g)
+        here = np.flatnonzero((rank[im] >= a) & (rank[im] < a + m))
+        reg_G[:, here] = G[:, rank[im[here]] - a, ie[here]]
+        reg_H[:, here] = H[:, rank[im[here]] - a, ie[here]]
+        if contract is None:
+            Hloc[:, s] = np.einsum("nmeg,ega->nmea", H, quad.wreg)
+            Gloc[:, s] = np.einsum("nmeg,ega->nmea", G, quad.wreg)
+        else:
+            Hloc[:, s] = (H.reshape(N1 * m, E * g) @ quad.nodal_weights).reshape(N1, m, -1)
+            Gk = G.reshape(N1, m, E * g)
+            Gloc[:, s] = np.matmul(Gk if all_orders else Gk[orders], Wq)
+
+    if P:  # special pairs: singular (row node on the element) and near-singular
+        q = quad.sr.shape[1]
+        G, H = _ring_kernels_nt(
+            np.repeat(row_r[im], q), np.repeat(row_z[im], q), quad.sr.ravel(), quad.sz.ravel(),
+            quad.snr.ravel(), quad.snz.ravel(), k, n_max, n_phi_max, quad.g0_sp.ravel(),
+            quad.h0_sp.ravel())
+        H_sp = _weight_points(H.reshape(N1, P, q), quad.wsp)
+        G_sp = _weight_points(G.reshape(N1, P, q), quad.wsp)
+        if contract is None:
+            Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
+        else:  # replace the regular-rule contribution of these pairs
+            H_sp -= _weight_points(reg_H, quad.wreg[ie])
+            G_sp -= _weight_points(reg_G, quad.wreg[ie])
+            # as sparse (rows × nodes) and (rows × element·3) matrices: duplicates are summed
+            nodes = boundary.elements[ie].ravel()
+            local = (3 * ie[:, None] + np.arange(3)).ravel()
+            rows = np.repeat(im, 3)
+            for n in range(N1):
+                Hloc[n] += scipy.sparse.coo_matrix(
+                    (H_sp[n].ravel(), (rows, nodes)), shape=Hloc.shape[1:]).toarray()
+            for i, n in enumerate(orders):
+                Gloc[i] += scipy.sparse.csr_matrix(
+                    (G_sp[n].ravel(), (rows, local)), shape=(M, 3 * E)) @ qv[i]
+    return _Operators(Hloc, Gloc, quad.c_static.copy())
+
+
+def incidence(boundary: Boundary) -> scipy.sparse.csr_matrix:
+    """Sparse map (element·3, node) from element-local node values to global nodes."""
+    E = boundary.n_elements
+    return scipy.sparse.csr_matrix(
+        (np.ones(3 * E), (np.arange(3 * E), boundary.elements.ravel())),
+        shape=(3 * E, boundary.n_nodes))
+
+
+# ----------------------------------------------------------------------------- CHIEF rings
+def _outline_segments(boundary: Boundary, per_element: int = 4):
+    """Chords approximating Γ: start (S, 2) and end (S, 2) points."""
+    xs = np.linspace(-1.0, 1.0, per_element + 1)
+    yr, yz, _, _, _, _ = element_points(boundary.coordinates(), xs)
+    pts = np.stack([yr, yz], -1)
+    return pts[:, :-1].reshape(-1, 2), pts[:, 1:].reshape(-1, 2)
+
+
+def section_area(boundary: Boundary) -> float:
+    """Area of the (r, z) cross-section enclosed by Γ (and the axis where Γ ends on it), m²."""
+    a, b = _outline_segments(boundary, 8)
+    return 0.5 * float(np.sum(a[:, 0] * b[:, 1] - b[:, 0] * a[:, 1]))
+
+
+def _inside(points, a, b):
+    """Even–odd test with a ray towards +r (the axis closure is never crossed)."""
+    pr, pz = points[:, :1], points[:, 1:]
+    straddle = (a[None, :, 1] > pz) != (b[None, :, 1] > pz)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rc = a[None, :, 0] + (pz - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (
+            b[None, :, 1] - a[None, :, 1])
+    return (np.count_nonzero(straddle & (rc > pr), axis=1) % 2) == 1
+
+
+def _depth_and_thickness(points, a, b):
+    """Distance d to Γ ∪ axis and local thickness d + (ray distance to the opposite side)."""
+    ab = b - a
+    ap = points[:, None, :] - a[None]
+    s = np.clip(np.einsum("psc,sc->ps", ap, ab) / np.einsum("sc,sc->s", ab, ab), 0.0, 1.0)
+    foot = a[None] + s[..., None] * ab[None]
+    dist = np.linalg.norm(points[:, None, :] - foot, axis=-1)
+    j = np.argmin(dist, axis=1)
+    d = dist[np.arange(len(points)), j]
+    u = (points - foot[np.arange(len(points)), j]) / d[:, None]
+    on_axis = points[:, 0] < d
+    d = np.where(on_axis, points[:, 0], d)
+    u = np.where(on_axis[:, None], np.array([1.0, 0.0]), u)
+    cross = u[:, None, 0] * ab[None, :, 1] - u[:, None, 1] * ab[None, :, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (ap[..., 1] * ab[None, :, 0] - ap[..., 0] * ab[None, :, 1]) / cross
+        sp = (ap[..., 1] * u[:, None, 0] - ap[..., 0] * u[:, None, 1]) / cross
+    hit = (t > 1e-12 * (1 + d[:, None])) & (sp >= 0) & (sp <= 1)
+    t_hit = np.where(hit, t, np.inf).min(axis=1)
+    with np.errstate(divide="ignore"):
+        t_axis = np.where(u[:, 0] < 0, points[:, 0] / -u[:, 0], np.inf)
+    return d, d + np.minimum(t_hit, t_axis)
+
+
+def chief_points(boundary: Boundary, count: int, *, seed: int = 0, min_depth: float = 0.25,
+                 candidates: int = 4000):
+    """Interior CHIEF rings (r, z): random points at least ``min_depth`` × local thickness from Γ
+    and from the axis, spread over the section by farthest-point sampling (docs/bem.md, CHIEF).
+    """
+    rng = np.random.default_rng(seed)
+    a, b = _outline_segments(boundary)
+    lo = np.array([boundary.r.min(), boundary.z.min()])
+    hi = np.array([boundary.r.max(), boundary.z.max()])
+    pts = lo + (hi - lo) * rng.random((candidates, 2))
+    block = 128  # candidates per block: (block × segments) work arrays stay in cache
+    inside = np.concatenate([_inside(pts[i:i + block], a, b) for i in range(0, len(pts), block)])
+    pts = pts[inside]
+    if len(pts):
+        d, thick = (np.concatenate(v) for v in zip(*(
+            _depth_and_thickness(pts[i:i + block], a, b) for i in range(0, len(pts), block)),
+            strict=True))
+        pts = pts[d >= min_depth * thick]
+    if len(pts) == 0:
+        raise ValueError(
+            "chief_points: found no interior point; is Γ closed and counter-clockwise?")
+    chosen = [int(rng.integers(len(pts)))]
+    dmin = np.linalg.norm(pts - pts[chosen[0]], axis=1)
+    for _ in range(min(count, len(pts)) - 1):
+        chosen.append(int(np.argmax(dmin)))
+        dmin = np.minimum(dmin, np.linalg.norm(pts - pts[chosen[-1]], axis=1))
+    return pts[chosen, 0], pts[chosen, 1]
+
+
+def default_chief_count(boundary: Boundary, frequency_max: float, c0: float = SOUND_SPEED) -> int:
+    """8 + 2 rings per λ² of section area at the highest frequency, at most 64."""
+    lam = c0 / frequency_max
+    return int(min(64, 8 + np.ceil(2 * section_area(boundary) / lam ** 2)))
+
+
+def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int = 4,
+                        n_theta: int | None = None):
+    """Linear maps from nodal p and element-wise q to the far-field amplitude F_n(ϑ).
+
+    F_n(ϑ) = ½ ∫_Γ [p ∂E/∂n′ − E q] r′ds′ with E = iⁿ J_n(kr′sinϑ) e^{ikz′cosϑ} (docs/bem.md).
+    Returns Fp (n, θ, node), Fq (n, θ, element, 3) and the weights w (θ,) of GL in cos ϑ, so that
+    W = (π/ρ0c0) Σ_θ w |F|².
+    """
+    n_values = np.asarray(n_values)
+    extent = 2 * boundary.r.max() + np.ptp(boundary.z)
+    n_theta = n_theta or int(np.ceil(k * extent) + 20 + np.abs(n_values).max())
+    mu, wt = gauss_legendre(n_theta)
+    sin_t = np.sqrt(1.0 - mu * mu)
+    xg, wg = gauss_legendre(n_gauss)
+    yr, yz, jac, nr, nz, N = element_points(boundary.coordinates(), xg)
+    arg = k * yr[None] * sin_t[:, None, None]  # (T, E, g)
+    orders = np.abs(n_values)
+    J = bessel_j_orders(int(orders.max()) + 1, arg)  # (orders, T, E, g)
+    phase = np.exp(1j * k * yz[None] * mu[:, None, None])  # (T, E, g)
+    wq = 0.5 * (wg * jac * yr)[..., None] * N  # (E, g, 3)
+    S = incidence(boundary)
+    Fp = np.empty((n_values.size, n_theta, boundary.n_nodes), complex)
+    Fq = np.empty((n_values.size, n_theta, boundary.n_elements, 3), complex)
+    for i, order in enumerate(orders):  # one n at a time: bounded memory
+        dJ = 0.5 * ((J[order - 1] if order > 0 else -J[1]) - J[order + 1])  # J_n′
+        # E_{−n} = E_n: i^{−n} J_{−n} = i^{−n} (−1)^n J_n = iⁿ J_n
+        ipow_phase = (1j ** order) * phase
+        E_fun = ipow_phase * J[order]
+        dE = ipow_phase * (k * sin_t[:, None, None] * nr[None] * dJ
+                           + 1j * k * mu[:, None, None] * nz[None] * J[order])
+        Fp[i] = (S.T @ _weight_points(dE, wq).reshape(n_theta, -1).T).T
+        Fq[i] = -_weight_points(E_fun, wq)
+    return Fp, Fq, wt
+
+
+def _weight_points(values, weights):
+    """Σ_g values[t, e, g] weights[e, g, a] → (t, e, a) for complex values and real weights,
+    in real arithmetic (``einsum`` would promote the weights to complex)."""
+    out = np.einsum("tegc,ega->teac", values.view(float).reshape(*values.shape, 2), weights)
+    return np.ascontiguousarray(out).view(complex)[..., 0]
+
+
+# ----------------------------------------------------------------------------- solver
+def nodal_to_elementwise(boundary: Boundary, nodal) -> np.ndarray:
+    """Element-wise values (element, 3, …) of a nodal field (node, …)."""
+    return np.asarray(nodal)[boundary.elements]
+
+
+@dataclass
+class RadiationResult:
+    """BEM solution at one frequency: pressure p (n, node, rhs), far field F (n, θ, rhs),
+    far-field weights (θ,), radiation resistance R (n, rhs, rhs) and power W (n, rhs)."""
+
+    pressure: np.ndarray
+    far_field: np.ndarray
+    theta_weights: np.ndarray
+    resistance: np.ndarray
+    power: np.ndarray
+
+
+class RadiationProblem:
+    """Exterior radiation problem of one boundary for many frequencies, harmonics and velocities.
+
+    CHIEF rings are chosen once (for ``frequency_max``) and checked by C_static ≈ 0; the check
+    rejects rings outside the body. ``solve`` assembles the integral operators for all n at once,
+    solves the (collocation + CHIEF) system by least squares per n for all right-hand sides and
+    returns far-field power and modal radiation resistance.
+    """
+
+    def __init__(self, boundary: Boundary, frequency_max: float, *, rho0: float = AIR_DENSITY,
+                 c0: float = SOUND_SPEED, chief_count: int | None = None, chief_seed: int = 0,
+                 n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5):
+        self.boundary = boundary
+        self.rho0, self.c0 = rho0, c0
+        self.opts = dict(n_gauss=n_gauss, n_side=n_side, near_factor=near_factor)
+        if chief_count is None:
+            chief_count = default_chief_count(boundary, frequency_max, c0)
+        cr, cz = chief_points(boundary, chief_count, seed=chief_seed) if chief_count else (
+            np.empty(0), np.empty(0))
+        good = np.zeros(0, bool)
+        if cr.size:  # a ring outside the body has C = 1 + ∫H_0^s ≠ 0 (docs/bem.md)
+            quad = element_quadrature(boundary, cr, cz, np.full(cr.size, -1), **self.opts)
+            good = np.abs(quad.c_static) < 1e-4
+        self.chief_r, self.chief_z = cr[good], cz[good]
+        self.chief_rejected = int(np.count_nonzero(~good))
+        n = boundary.n_nodes
+        self.row_r = np.concatenate([boundary.r, self.chief_r])
+        self.row_z = np.concatenate([boundary.z, self.chief_z])
+        self.row_node = np.concatenate([np.arange(n), np.full(self.chief_r.size, -1)])
+        self.incidence = incidence(boundary)
+        self._quadrature = None
+
+    @property
+    def quadrature(self) -> _Quadrature:
+        """Frequency-independent quadrature of all rows (computed once, reused per frequency)."""
+        if self._quadrature is None:
+            self._quadrature = element_quadrature(self.boundary, self.row_r, self.row_z,
+                                                  self.row_node, **self.opts)
+        return self._quadrature
+
+    def system(self, frequency: float, n_max: int, contract=None):
+        """Matrices A (N+1, rows, node), B (N+1, rows, element·3) with A p = B q, q = −ikρ0c0 v,
+        and C_static (rows,). With ``contract = (orders, q)`` (see :func:`integral_operators`)
+        returns A and B q (K, rows, rhs) instead, without storing B."""
+        k = 2 * np.pi * frequency / self.c0
+        ops = integral_operators(self.boundary, self.row_r, self.row_z, self.row_node, k, n_max,
+                                 contract=contract, quadrature=self.quadrature, **self.opts)
+        n = self.boundary.n_nodes
+        c = ops.c_static[:n]
+        if np.any(c > 1 + 1e-6) or np.any(c < -1e-6):
+            raise ValueError(
+                f"boundary: solid-angle factor C outside [0, 1] (range {c.min():.3g}.."
+                f"{c.max():.3g}); the generator curve must run counter-clockwise in (r, z) "
+                "(outward normal (dz/ds, -dr/ds)) and be closed (or end on the axis)")
+        rows = self.row_r.size
+        E3 = 3 * self.boundary.n_elements
+        if contract is None:
+            A = -(self.incidence.T @ ops.H.reshape(-1, E3).T).T.reshape(n_max + 1, rows, n)
+        else:
+            A = ops.H
+            A *= -1.0
+        A[:, np.arange(n), np.arange(n)] += c
+        if contract is not None:
+            return A, ops.G
+        ops.H = None  # free the element-local H before the solve (memory)
+        B = ops.G.reshape(n_max + 1, rows, E3)
+        B *= -1.0
+        return A, B, ops.c_static
+
+    def solve(self, frequency: float, n_values, velocity) -> RadiationResult:
+        """Solve for harmonics ``n_values`` with element-wise normal velocities.
+
+        velocity: (element, 3, rhs) shared by all n, or (n, element, 3, rhs), complex amplitude of
+        the outward normal velocity of the harmonic e^{inθ} (m/s).
+        """
+        n_values = np.atleast_1d(np.asarray(n_values, int))
+        v = np.asarray(velocity)
+        E = self.boundary.n_elements
+        if v.ndim == 3:
+            v = np.broadcast_to(v, (n_values.size, *v.shape))
+        if v.ndim != 4 or v.shape[1:3] != (E, 3) or v.shape[0] != n_values.size:
+            raise ValueError(f"velocity: expected shape (n, {E}, 3, rhs) or ({E}, 3, rhs), "
+                             f"got {np.shape(velocity)}")
+        k = 2 * np.pi * frequency / self.c0
+        orders = np.abs(n_values)
+        q = (-1j * k * self.rho0 * self.c0) * v.reshape(n_values.size, 3 * E, -1)
+        A, Gq = self.system(frequency, int(orders.max()), contract=(orders, q))
+        p = np.empty((n_values.size, self.boundary.n_nodes, q.shape[-1]), complex)
+        n = self.boundary.n_nodes
+        for i, order in enumerate(orders):  # one QR per harmonic, all right-hand sides at once
+            # least squares by the Householder QR of [A | −Gq]: its top rows hold R and Qᴴ(−Gq),
+            # so Q is never formed (half the work of QR + Qᴴb)
+            aug = np.empty((A.shape[1], n + q.shape[-1]), complex, order="F")
+            aug[:, :n], aug[:, n:] = A[order], -Gq[i]
+            (Rm,) = scipy.linalg.qr(aug, mode="r", overwrite_a=True, check_finite=False)
+            p[i] = scipy.linalg.solve_triangular(Rm[:n, :n], Rm[:n, n:], check_finite=False)
+        Fp, Fq, wt = far_field_operators(self.boundary, k, n_values)
+        F = Fp @ p + Fq.reshape(n_values.size, wt.size, 3 * E) @ q
+        scale = np.pi / (self.rho0 * self.c0)
+        R = scale * np.einsum("t,nti,ntj->nij", wt, F.conj(), F)
+        return RadiationResult(p, F, wt, R, np.real(np.einsum("nii->ni", R)))
+
+
+def surface_mean_square(boundary: Boundary, velocity) -> np.ndarray:
+    """∫_Γ |v_n|² r ds (m³/s²) of element-wise velocities (element, 3, …); S⟨v²⟩ = π × this."""
+    xg, wg = gauss_legendre(6)
+    yr, _, jac, _, _, N = element_points(boundary.coordinates(), xg)
+    vq = np.einsum("eqa,ea...->eq...", N, np.asarray(velocity))
+    w = wg * jac * yr
+    return np.einsum("eq,eq...->...", w, np.abs(vq) ** 2)
+
+
+def radiation_efficiency(boundary: Boundary, power, velocity, rho0=AIR_DENSITY, c0=SOUND_SPEED):
+    """σ = W / (ρ0c0 S⟨v²⟩) with S⟨v²⟩ = π∫|v_n|² r ds for a harmonic e^{inθ} (docs/bem.md)."""
+    return np.asarray(power) / (rho0 * c0 * np.pi * surface_mean_square(boundary, velocity))
+
+
+def radiated_power(boundary, n: int, frequency: float, normal_velocity, **options) -> float:
+    """Sound power (W) radiated by the harmonic e^{inθ} of outward normal velocity.
+
+    ``normal_velocity``: complex amplitude at the boundary nodes (node,) or element-wise
+    (element, 3). ``boundary`` is a :class:`Boundary` or the dataset of
+    :func:`boundary_from_mesh`. Options go to :class:`RadiationProblem`.
+    """
+    b = as_boundary(boundary)
+    v = np.asarray(normal_velocity)
+    if v.shape == (b.n_nodes,):
+        v = nodal_to_elementwise(b, v)
+    if v.shape != (b.n_elements, 3):
+        raise ValueError(f"normal_velocity: expected shape ({b.n_nodes},) or ({b.n_elements}, 3),"
+                         f" got {v.shape}")
+    problem = RadiationProblem(b, frequency, **options)
+    return float(problem.solve(frequency, [n], v[..., None]).power[0, 0])
