@@ -290,7 +290,7 @@ def test_gmsh_prints_nothing_and_is_finalized_on_error(capfd, monkeypatch):
 def test_plot_mesh_draws_elements_tags_and_points_in_mm(wheels):
     from matplotlib.collections import LineCollection, PolyCollection
 
-    from rollnoise.plots import plot_mesh
+    from rollnoise.plots.mesh import plot_mesh
 
     _, mesh = wheels["straight_web"]
     fig = plot_mesh(mesh)

@@ -4,7 +4,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from rollnoise import plots_radiation  # noqa: E402
+from rollnoise.plots import radiation as plots_radiation  # noqa: E402
 
 
 def test_radiation_efficiency_figure_has_one_curve_per_n_and_log_axes():

@@ -3,7 +3,9 @@
 import numpy as np
 
 from ring_modes import ring_modes, ring_parameters
-from rollnoise import datasets, mobility, plots_rotation, rotation
+from rollnoise import datasets, mobility, rotation
+from rollnoise.plots import campbell as plots_campbell
+from rollnoise.plots.mobility import plot_vertical_mobility
 
 
 def test_campbell_dataset_round_trip_and_figures(tmp_path):
@@ -18,11 +20,11 @@ def test_campbell_dataset_round_trip_and_figures(tmp_path):
     assert np.isfinite(row["critical_speed_kmh"]) and row["n"] > 0
     summary = rotation.shift_summary(back, 500.0)
     assert summary["spin_softening_hz"] > 0 and summary["split"]
-    for fig in (plots_rotation.frequency_shift_gyroscopic(back),
-                plots_rotation.frequency_shift_stress_stiffening(back),
-                plots_rotation.wheelset_modes_n0_n1(back),
-                plots_rotation.campbell_diagram(back)):
+    for fig in (plots_campbell.plot_frequency_shift_gyroscopic(back),
+                plots_campbell.plot_frequency_shift_stress_stiffening(back),
+                plots_campbell.plot_wheelset_modes_n0_n1(back),
+                plots_campbell.plot_campbell_diagram(back)):
         assert fig.axes
     mob = mobility.wheel_mobility(modes, 350.0, damping={"n0": 1e-3, "n1": 1e-2, "n_ge2": 1e-4})
     datasets.write(mob, tmp_path / "350.nc")
-    assert plots_rotation.vertical_mobility(mob, np.linspace(10, 1e4, 500)).axes
+    assert plot_vertical_mobility(mob, np.linspace(10, 1e4, 500)).axes

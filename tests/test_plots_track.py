@@ -5,7 +5,8 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from rollnoise import contact_filter, plots_track, roughness, track  # noqa: E402
+from rollnoise import contact_filter, roughness, track  # noqa: E402
+from rollnoise.plots import track as plots_track  # noqa: E402
 
 CONFIG = yaml.safe_load(open("config/config.yaml"))
 RANGE = {"wavelength_min_m": 1e-3, "wavelength_max_m": 1.0}

@@ -234,7 +234,7 @@ def test_every_script_rule_declares_datasets(declared, loaded):
         {rule for rule, inputs in declared.items() if "src/rollnoise/datasets.py" in inputs}
 
 
-@pytest.mark.parametrize("module", ["plots", "plots_track"])
+@pytest.mark.parametrize("module", ["plots.mesh", "plots.track"])
 def test_plotting_edit_reruns_only_figures(repo, module):
     jobs = _edit_and_dry_run(repo, module)
     assert jobs, f"editing rollnoise.{module} must rerun its figures"

@@ -262,7 +262,8 @@ def test_figures_and_report_of_a_tiny_study(ring, tmp_path):
     import matplotlib
 
     matplotlib.use("Agg")
-    from rollnoise import plots_swl, results_report
+    from rollnoise.plots import swl as plots_swl
+    from rollnoise.reports import results as results_report
 
     density = np.full(FREQ.size, 1e-12)
     resp = {v: _responses(ring, v, density, FREQ) for v in (80.0, 350.0)}

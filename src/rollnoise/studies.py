@@ -366,7 +366,7 @@ class StudyPlan:
                 if v in self.compared(study, wheel)]
 
 
-# --- comparison tables (the figure is rollnoise.plots_studies) ------------------------------
+# --- comparison tables (the figure is rollnoise.plots.studies) -----------------------------
 
 def _with_difference(table: pd.DataFrame, value: str, reference: str | None,
                      keys: list[str]) -> pd.DataFrame:

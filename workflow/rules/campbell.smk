@@ -34,72 +34,64 @@ rule critical_speeds_table:
         "../scripts/critical_speeds_table.py"
 
 
-rule fig_campbell:
+rule figure_campbell:
     input:
         campbell=f"{RESULTS}/{{wheel}}/campbell.nc",
-        code=code_of("scripts/fig_rotation.py"),
+        code=code_of("scripts/figure_campbell.py"),
     output:
         report(f"{RESULTS}/figures/campbell_{{wheel}}.png",
                caption="../report/campbell.rst", category="Rotation"),
-    params:
-        figure="campbell",
     log:
         "logs/figures/campbell_{wheel}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/fig_campbell/{{wheel}}.tsv"
+        f"{RESULTS}/benchmarks/figure_campbell/{{wheel}}.tsv"
     script:
-        "../scripts/fig_rotation.py"
+        "../scripts/figure_campbell.py"
 
 
-rule fig02_frequency_shift_gyroscopic:
+rule figure_frequency_shift_gyroscopic:
     input:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
-        code=code_of("scripts/fig_rotation.py"),
+        code=code_of("scripts/figure_campbell.py"),
     output:
         report(f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
                caption="../report/fig02.rst", category="Rotation"),
-    params:
-        figure="fig02",
     log:
         "logs/figures/fig02.log",
     benchmark:
         f"{RESULTS}/benchmarks/fig02.tsv"
     script:
-        "../scripts/fig_rotation.py"
+        "../scripts/figure_campbell.py"
 
 
-rule fig03_frequency_shift_stress_stiffening:
+rule figure_frequency_shift_stress_stiffening:
     input:
         campbell=f"{RESULTS}/straight_web/campbell.nc",
-        code=code_of("scripts/fig_rotation.py"),
+        code=code_of("scripts/figure_campbell.py"),
     output:
         report(f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
                caption="../report/fig03.rst", category="Rotation"),
-    params:
-        figure="fig03",
     log:
         "logs/figures/fig03.log",
     benchmark:
         f"{RESULTS}/benchmarks/fig03.tsv"
     script:
-        "../scripts/fig_rotation.py"
+        "../scripts/figure_campbell.py"
 
 
-rule fig04_wheelset_modes_n0_n1:
+rule figure_wheelset_modes_n0_n1:
     input:
         campbell=f"{RESULTS}/wheelset/campbell.nc",
-        code=code_of("scripts/fig_rotation.py"),
+        code=code_of("scripts/figure_campbell.py"),
     output:
         report(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
                caption="../report/fig04.rst", category="Rotation"),
-    params:
-        figure="fig04",
     log:
         "logs/figures/fig04.log",
     benchmark:
         f"{RESULTS}/benchmarks/fig04.tsv"
     script:
-        "../scripts/fig_rotation.py"
+        "../scripts/figure_campbell.py"
 
 
 rule results_rotation:

@@ -41,11 +41,11 @@ rule mobility:
         "../scripts/mobility.py"
 
 
-rule fig05_mobilities:
+rule figure_mobilities:
     input:
         mobility=f"{RESULTS}/straight_web/mobility/350.nc",
         track=f"{RESULTS}/track.nc",
-        code=code_of("scripts/fig_mobility.py"),
+        code=code_of("scripts/figure_mobility.py"),
     output:
         report(f"{RESULTS}/figures/fig05_mobilities.png", caption="../report/fig05.rst",
                category="Mobility"),
@@ -56,4 +56,4 @@ rule fig05_mobilities:
     benchmark:
         f"{RESULTS}/benchmarks/fig05.tsv"
     script:
-        "../scripts/fig_mobility.py"
+        "../scripts/figure_mobility.py"

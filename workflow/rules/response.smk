@@ -1,6 +1,6 @@
 # Response and sound-power stages (paper eqs. 30-36, Figs 6-12): contact forces and wheel
 # mean-square velocities per (wheel, speed); SWL per wheel and for the study; tables, figures
-# and the results report. Library: rollnoise.interaction, rollnoise.soundpower, plots_swl.
+# and the results report. Library: rollnoise.interaction, rollnoise.soundpower, rollnoise.plots.swl.
 
 
 rule response:

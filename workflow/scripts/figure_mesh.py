@@ -1,7 +1,7 @@
 """Rule figure_mesh: {wheel}/mesh.nc -> figures/mesh_{wheel}.png."""
 
 from rollnoise import datasets
-from rollnoise.plots import plot_mesh
+from rollnoise.plots.mesh import plot_mesh
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 fig = plot_mesh(datasets.read(sm.input.mesh))

@@ -2,12 +2,13 @@
 import matplotlib
 
 matplotlib.use("Agg")
-from rollnoise import datasets, plots_radiation  # noqa: E402
+from rollnoise import datasets  # noqa: E402
+from rollnoise.plots.radiation import plot_radiation_efficiency  # noqa: E402
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 ds = datasets.read(sm.input.radiation)
 ds.attrs.setdefault("wheel", sm.wildcards.wheel)
-fig = plots_radiation.plot_radiation_efficiency(ds)
+fig = plot_radiation_efficiency(ds)
 fig.savefig(sm.output[0], dpi=150)
 with open(sm.log[0], "w") as log:
     log.write(f"wrote {sm.output[0]}\n")

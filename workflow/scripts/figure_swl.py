@@ -1,7 +1,8 @@
-"""Rules figure_swl, figure_frames_velocity, figure_contact_forces (rollnoise.plots_swl)."""
+"""Rules figure_swl, figure_frames_velocity, figure_contact_forces (rollnoise.plots.swl)."""
 from pathlib import Path
 
-from rollnoise import datasets, plots_swl
+from rollnoise import datasets
+from rollnoise.plots import swl as plots_swl
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 name = Path(sm.output[0]).stem

@@ -1,7 +1,8 @@
 """Rules figure_track_mobility, figure_track_decay, figure_contact_filter, figure_roughness
-(rollnoise.plots_track)."""
+(rollnoise.plots.track)."""
 
-from rollnoise import datasets, plots_track
+from rollnoise import datasets
+from rollnoise.plots import track as plots_track
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 if sm.rule == "figure_track_mobility":

@@ -1,8 +1,8 @@
-"""Rule study_figure: comparison.csv and bands.csv -> comparison.png (rollnoise.plots_studies)."""
+"""Rule study_figure: comparison.csv and bands.csv -> comparison.png (rollnoise.plots.studies)."""
 
 import pandas as pd
 
-from rollnoise.plots_studies import plot_study
+from rollnoise.plots.studies import plot_study
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 fig = plot_study(pd.read_csv(sm.input.table), pd.read_csv(sm.input.bands),

@@ -1,15 +1,16 @@
-"""Adapter of rule fig05_mobilities: mobility/350.nc + track.nc -> fig05_mobilities.png."""
+"""Rule figure_mobilities: mobility/350.nc + track.nc -> fig05_mobilities.png."""
 from pathlib import Path
 
 import numpy as np
 
-from rollnoise import datasets, plots_rotation
+from rollnoise import datasets
+from rollnoise.plots.mobility import plot_vertical_mobility
 
 sm = snakemake  # noqa: F821
 freq = sm.params.frequency
 frequency = np.arange(freq["min_hz"], freq["max_hz"] + freq["step_hz"] / 2, freq["step_hz"])
 track = datasets.read(sm.input.track)
-fig = plots_rotation.vertical_mobility(
+fig = plot_vertical_mobility(
     datasets.read(sm.input.mobility), frequency,
     track=track["vertical_plot"].rename(frequency_plot="frequency"),
     contact=track["contact_vertical_plot"].rename(frequency_plot="frequency"))

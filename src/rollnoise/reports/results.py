@@ -12,7 +12,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from rollnoise.plots_swl import MODEL_LABELS
+from rollnoise.plots.swl import MODEL_LABELS
 
 REPORT_SPEEDS = (80.0, 160.0, 350.0, 500.0)
 #: paper's values (Knuth et al. 2023, §5), as summarised in docs/physics.md

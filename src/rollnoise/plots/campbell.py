@@ -14,7 +14,7 @@ import xarray as xr  # noqa: E402
 LABELS = ("radial", "circumferential", "axial")
 
 
-def example_modes(campbell: xr.Dataset, label: str, harmonics: Sequence[int],
+def _example_modes(campbell: xr.Dataset, label: str, harmonics: Sequence[int],
                   per_harmonic: int, fmax_hz: float) -> list[tuple[int, int]]:
     """(|n|, mode) of the lowest ``per_harmonic`` modes of ``label`` below fmax for each |n|.
 
@@ -44,7 +44,7 @@ def _colour(n: int, nmax: int = 5):
     return plt.cm.viridis((abs(n) - 1) / max(nmax - 1, 1))
 
 
-def frequency_shift_gyroscopic(campbell: xr.Dataset, case: str = "gyroscopic_centrifugal",
+def plot_frequency_shift_gyroscopic(campbell: xr.Dataset, case: str = "gyroscopic_centrifugal",
                                frame: str = "lagrangian", harmonics=range(1, 6),
                                per_label: dict | None = None, fmax_hz: float = 6000.0):
     """Paper Fig. 2: shift f − f0 of radial, circumferential and axial modes versus speed,
@@ -55,7 +55,7 @@ def frequency_shift_gyroscopic(campbell: xr.Dataset, case: str = "gyroscopic_cen
     v = campbell["speed_kmh"].values
     nmax = max(abs(int(n)) for n in harmonics)
     for ax, label, letter in zip(axes, LABELS, "abc", strict=True):
-        for n, k in example_modes(campbell, label, harmonics, per_label[label], fmax_hz):
+        for n, k in _example_modes(campbell, label, harmonics, per_label[label], fmax_hz):
             for sign, style in ((-1, "--"), (1, ":")):
                 shift = data["f"].sel(n=sign * n, mode=k).values - float(
                     campbell["f0"].sel(n=n, mode=k))
@@ -75,7 +75,7 @@ def frequency_shift_gyroscopic(campbell: xr.Dataset, case: str = "gyroscopic_cen
     return fig
 
 
-def frequency_shift_stress_stiffening(campbell: xr.Dataset,
+def plot_frequency_shift_stress_stiffening(campbell: xr.Dataset,
                                       case: str = "centrifugal_stress_stiffening",
                                       frame: str = "lagrangian", harmonics=range(1, 6),
                                       per_label: dict | None = None, fmax_hz: float = 6000.0):
@@ -88,7 +88,7 @@ def frequency_shift_stress_stiffening(campbell: xr.Dataset,
     v = campbell["speed_kmh"].values
     for label in LABELS:
         first = True
-        for n, k in example_modes(campbell, label, harmonics, per_label[label], fmax_hz):
+        for n, k in _example_modes(campbell, label, harmonics, per_label[label], fmax_hz):
             for sign in (-1, 1):
                 shift = data["f"].sel(n=sign * n, mode=k).values - float(
                     campbell["f0"].sel(n=n, mode=k))
@@ -105,7 +105,7 @@ def frequency_shift_stress_stiffening(campbell: xr.Dataset,
     return fig
 
 
-def wheelset_modes_n0_n1(campbell: xr.Dataset, case: str = "gyroscopic_centrifugal",
+def plot_wheelset_modes_n0_n1(campbell: xr.Dataset, case: str = "gyroscopic_centrifugal",
                          frame: str = "lagrangian", fmax_hz: float = 5000.0,
                          rigid_below_hz: float = 1.0):
     """Paper Fig. 4: wheelset frequency shifts for (a) n = 0 and (b) n = ±1 (forward dashed,
@@ -134,7 +134,7 @@ def wheelset_modes_n0_n1(campbell: xr.Dataset, case: str = "gyroscopic_centrifug
     return fig
 
 
-def campbell_diagram(campbell: xr.Dataset, case: str = "gyroscopic_centrifugal",
+def plot_campbell_diagram(campbell: xr.Dataset, case: str = "gyroscopic_centrifugal",
                      frame: str = "eulerian", fmax_hz: float = 3000.0, title: str = ""):
     """Campbell diagram: frequencies in the (inertial) frame versus speed for every n, colour
     by |n|; forward waves dashed, backward dotted, n = 0 solid."""
@@ -158,33 +158,5 @@ def campbell_diagram(campbell: xr.Dataset, case: str = "gyroscopic_centrifugal",
     ax.set_title(title or f"Campbell diagram ({case.replace('_', ' ')})")
     ax.legend(fontsize=7, ncol=2, loc="upper right")
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
-
-
-def vertical_mobility(mob: xr.Dataset, frequency, models=("eulerian", "nonrotating",
-                                                          "moving_load"),
-                      track=None, contact=None):
-    """Paper Fig. 5: |vertical (radial) driving-point mobility| of the wheel models at one speed;
-    optional ``track`` and ``contact`` mobilities (DataArrays over frequency) drawn if given."""
-    from rollnoise import mobility
-
-    models = [m for m in models if m in mob["model"].values]
-    y = mobility.sample(mob.sel(model=models), frequency).sel(direction="radial",
-                                                             force_direction="radial")
-    fig, ax = plt.subplots(figsize=(8, 5))
-    styles = {"eulerian": ("k-", 1.0), "nonrotating": ("C0-", 0.6), "moving_load": ("C1-", 0.6)}
-    for m in models:
-        style, lw = styles.get(m, ("C2-", 0.6))
-        ax.loglog(frequency, np.abs(y.sel(model=m).values), style, lw=lw,
-                  label=f"wheel, {m.replace('_', ' ')}")
-    for data, label, style in ((track, "track", "C3--"), (contact, "contact spring", "C2-")):
-        if data is not None:
-            ax.loglog(data["frequency"], np.abs(data.values), style, label=label)
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("vertical point mobility (m s$^{-1}$ N$^{-1}$)")
-    ax.set_title(f"Vertical contact mobility at {mob.attrs['speed_kmh']:g} km/h")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
