@@ -127,6 +127,12 @@ roughness:
   wavelength_min_m: 2.0e-4      # nominal centre of the shortest wavelength band (m)
   wavelength_max_m: 16.0        # nominal centre of the longest wavelength band (m)
 
+figures:                        # the single-wheel figures
+  wheel: straight_web           # Figs 2, 3, 5, 11 and the contact forces
+  wheelset: wheelset            # Fig. 4
+  speed_kmh: 350.0              # Fig. 5 and the contact forces
+  frames_speeds_kmh: [80.0, 350.0]   # Fig. 11
+
 radiation:
   model: efficiency             # efficiency (eq. 36 with BEM sigma) | modal (radiation resistance)
   table: null                   # CSV of user sigma_r,n / sigma_z,n instead of the BEM

@@ -15,3 +15,15 @@ def test_progress_lines_and_timing(tmp_path):
                                                                        "4/4 (40)"]
     assert "work: started" in lines[0] and "work: done in" in lines[-1]
     assert "peak memory" in lines[-1] and peak_memory_mb() > 1
+
+
+def test_every_workflow_script_logs_through_script_logger():
+    """One log helper: every script of the workflow opens its rule's log with script_logger."""
+    from pathlib import Path
+
+    scripts = sorted((Path(__file__).parents[1] / "workflow/scripts").glob("*.py"))
+    assert scripts
+    missing = [p.name for p in scripts if "script_logger(" not in p.read_text()]
+    assert not missing, missing
+    assert not [p.name for p in scripts if "open(sm.log" in p.read_text()
+                or "logging.basicConfig" in p.read_text()]

@@ -1,10 +1,11 @@
 """Progress and timing lines for a workflow job's log file (``logs/...``).
 
-Rules with ``cache: True`` cannot have a ``benchmark:`` file (Snakemake forbids it), so their
-scripts record wall time and peak memory here instead; long loops (speeds, harmonics,
-frequency chunks) report how far they are::
+Every workflow script logs through :func:`script_logger`. Rules with ``cache: True`` cannot
+have a ``benchmark:`` file (Snakemake forbids it), so their scripts record wall time and peak
+memory here instead; long loops (speeds, harmonics, frequency chunks) report how far they
+are::
 
-    log = job_logger(snakemake.log[0], "mobility straight_web 350 km/h")
+    log = script_logger(snakemake)        # the rule's log file, named by rule and wildcards
     with timed(log, "pole-residue models"):
         for n in each(log, harmonics, "harmonic"):
             ...
@@ -20,19 +21,33 @@ import time
 from collections.abc import Iterable, Iterator
 
 
-def job_logger(path: str, name: str) -> logging.Logger:
-    """A logger writing timestamped lines to ``path`` (the rule's log file)."""
+def job_logger(path: str, name: str, capture_warnings: bool = False,
+               mode: str = "a") -> logging.Logger:
+    """A logger writing timestamped lines to ``path`` (the rule's log file, opened with
+    ``mode``); with ``capture_warnings``, Python warnings are written there too."""
     log = logging.getLogger(f"rollnoise.job.{name}")
     log.setLevel(logging.INFO)
     log.propagate = False
-    for h in list(log.handlers):
-        log.removeHandler(h)
-        h.close()
-    handler = logging.FileHandler(path, mode="a")
+    loggers = [log]
+    if capture_warnings:
+        logging.captureWarnings(True)
+        loggers.append(logging.getLogger("py.warnings"))
+    handler = logging.FileHandler(path, mode=mode)
     handler.setFormatter(logging.Formatter("%(asctime)s %(name)s: %(message)s",
                                            "%Y-%m-%dT%H:%M:%S"))
-    log.addHandler(handler)
+    for logger in loggers:
+        for h in list(logger.handlers):
+            logger.removeHandler(h)
+            h.close()
+        logger.addHandler(handler)
     return log
+
+
+def script_logger(snakemake) -> logging.Logger:
+    """The logger of a workflow script: its rule's log file (``log:``, first entry), named by
+    the rule and its wildcards, with Python warnings; a rerun starts the file afresh."""
+    name = " ".join([snakemake.rule, *map(str, snakemake.wildcards)])
+    return job_logger(snakemake.log[0], name, capture_warnings=True, mode="w")
 
 
 def peak_memory_mb() -> float:

@@ -13,7 +13,7 @@ rule campbell:
     log:
         "logs/campbell/{wheel}.log",
     benchmark:
-        "logs/campbell/{wheel}.benchmark.tsv"
+        f"{RESULTS}/benchmarks/campbell/{{wheel}}.tsv"
     script:
         "../scripts/campbell.py"
 
@@ -51,7 +51,7 @@ rule figure_campbell:
 
 rule figure_frequency_shift_gyroscopic:
     input:
-        campbell=f"{RESULTS}/straight_web/campbell.nc",
+        campbell=f"{RESULTS}/{FIGURES['wheel']}/campbell.nc",
         code=code_of("scripts/figure_campbell.py"),
     output:
         report(f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
@@ -66,7 +66,7 @@ rule figure_frequency_shift_gyroscopic:
 
 rule figure_frequency_shift_stress_stiffening:
     input:
-        campbell=f"{RESULTS}/straight_web/campbell.nc",
+        campbell=f"{RESULTS}/{FIGURES['wheel']}/campbell.nc",
         code=code_of("scripts/figure_campbell.py"),
     output:
         report(f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
@@ -81,7 +81,7 @@ rule figure_frequency_shift_stress_stiffening:
 
 rule figure_wheelset_modes_n0_n1:
     input:
-        campbell=f"{RESULTS}/wheelset/campbell.nc",
+        campbell=f"{RESULTS}/{FIGURES['wheelset']}/campbell.nc",
         code=code_of("scripts/figure_campbell.py"),
     output:
         report(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",

@@ -11,6 +11,7 @@ from rollnoise.stage_checks import check_track_stage_config
 SRC = "src/rollnoise"
 WHEELS = config["study"]["wheels"]
 RESULTS = config.get("results_dir", "results")
+FIGURES = config["figures"]  # the wheels and speeds of the single-wheel figures
 
 CONFIG_SOURCE = str(CONFIG_SOURCES)  # CONFIG_SOURCES (Snakefile): the merged config files
 check_config(config, source=CONFIG_SOURCES)
@@ -92,12 +93,12 @@ def campbell_outputs():
     out = [f"{RESULTS}/figures/campbell_{wheel}.png" for wheel in WHEELS]
     out.append(f"{RESULTS}/tables/critical_speeds.csv")
     out.append(f"{RESULTS}/reports/results_rotation.md")
-    if "straight_web" in WHEELS:
+    if FIGURES["wheel"] in WHEELS:
         out += [
             f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
             f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
         ]
-    if "wheelset" in WHEELS:
+    if FIGURES["wheelset"] in WHEELS:
         out.append(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png")
     return out
 
@@ -118,7 +119,7 @@ def rigid_body_input(w):
 
 def mobility_outputs():
     """Final outputs of the mobility stage for all_outputs(): Fig. 5 (its mobility file)."""
-    return [f"{RESULTS}/figures/fig05_mobilities.png"] if "straight_web" in WHEELS else []
+    return [f"{RESULTS}/figures/fig05_mobilities.png"] if FIGURES["wheel"] in WHEELS else []
 
 
 
@@ -144,7 +145,14 @@ def speeds_present(wanted):
 
 
 def figure_wheel():
-    return "straight_web" if "straight_web" in WHEELS else WHEELS[0]
+    """The wheel of Fig. 11 and the contact forces: config figures.wheel, else the first."""
+    return FIGURES["wheel"] if FIGURES["wheel"] in WHEELS else WHEELS[0]
+
+
+def figure_responses(speeds):
+    """The figure wheel's responses at the ``speeds`` the study computes, else its highest."""
+    return [f"{RESULTS}/{figure_wheel()}/response/{speed_label(v)}.nc"
+            for v in (speeds_present(speeds) or config["study"]["speeds_kmh"][-1:])]
 
 
 def radiation_input(w):
@@ -171,7 +179,7 @@ def response_outputs():
     out += [f"{RESULTS}/swl.nc", f"{RESULTS}/tables/overall_swl.csv",
             f"{RESULTS}/tables/swl_differences.csv", f"{RESULTS}/results.md",
             f"{RESULTS}/figures/fig11_frames_velocity.png",
-            f"{RESULTS}/figures/contact_forces_350.png"]
+            f"{RESULTS}/figures/contact_forces_{speed_label(FIGURES['speed_kmh'])}.png"]
     out += [f"{RESULTS}/figures/{name}.png" for name in SWL_FIGURES]
     return out
 

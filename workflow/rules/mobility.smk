@@ -43,7 +43,7 @@ rule mobility:
 
 rule figure_mobilities:
     input:
-        mobility=f"{RESULTS}/straight_web/mobility/350.nc",
+        mobility=f"{RESULTS}/{FIGURES['wheel']}/mobility/{speed_label(FIGURES['speed_kmh'])}.nc",
         track=f"{RESULTS}/track.nc",
         code=code_of("scripts/figure_mobility.py"),
     output:

@@ -81,9 +81,7 @@ rule figure_swl:
 
 rule figure_frames_velocity:
     input:
-        responses=lambda w: [f"{RESULTS}/{figure_wheel()}/response/{speed_label(v)}.nc"
-                             for v in (speeds_present([80, 350]) or
-                                       config["study"]["speeds_kmh"][-1:])],
+        responses=figure_responses(FIGURES["frames_speeds_kmh"]),
         code=code_of("scripts/figure_swl.py"),
     output:
         report(f"{RESULTS}/figures/fig11_frames_velocity.png", category="Sound power",
@@ -98,17 +96,16 @@ rule figure_frames_velocity:
 
 rule figure_contact_forces:
     input:
-        responses=lambda w: [f"{RESULTS}/{figure_wheel()}/response/{speed_label(v)}.nc"
-                             for v in (speeds_present([350]) or
-                                       config["study"]["speeds_kmh"][-1:])],
+        responses=figure_responses([FIGURES["speed_kmh"]]),
         code=code_of("scripts/figure_swl.py"),
     output:
-        report(f"{RESULTS}/figures/contact_forces_350.png", category="Sound power",
+        report(f"{RESULTS}/figures/contact_forces_{speed_label(FIGURES['speed_kmh'])}.png",
+               category="Sound power",
                caption="../report/sound_power.rst"),
     log:
-        "logs/figures/contact_forces_350.log",
+        "logs/figures/contact_forces.log",
     benchmark:
-        f"{RESULTS}/benchmarks/contact_forces_350.tsv"
+        f"{RESULTS}/benchmarks/contact_forces.tsv"
     script:
         "../scripts/figure_swl.py"
 

@@ -119,6 +119,15 @@ properties:
     properties:
       critical_max_speed_kmh: {$ref: "#/$defs/positive", default: 4000.0, description: "highest train speed (km/h) searched for a critical speed"}
       critical_step_kmh: {$ref: "#/$defs/positive", default: 10.0, description: "speed step (km/h) of the bracketing grid of the critical-speed search"}
+  figures:
+    type: object
+    additionalProperties: false
+    description: the wheels and speeds of the single-wheel figures
+    properties:
+      wheel: {type: string, default: straight_web, description: "wheel of Figs 2, 3, 5 (drawn if it is a study wheel), Fig. 11 and the contact forces (else the first study wheel)"}
+      wheelset: {type: string, default: wheelset, description: "wheelset of Fig. 4 (drawn if it is a study wheel)"}
+      speed_kmh: {$ref: "#/$defs/positive", default: 350.0, description: "train speed (km/h) of Fig. 5 and of the contact-force figure"}
+      frames_speeds_kmh: {type: array, items: {$ref: "#/$defs/positive"}, default: [80.0, 350.0], description: "train speeds (km/h) of Fig. 11 (those the study computes, else its highest)"}
   wheelset_rigid_body:
     type: object
     additionalProperties: false

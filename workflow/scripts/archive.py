@@ -13,8 +13,10 @@ from rollnoise.archive import (
     verify_archive,
     write_archive,
 )
+from rollnoise.progress import script_logger
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
+log = script_logger(sm)
 out = Path(sm.output[0])
 root = out.parent.parent  # {results}/archive/{name}.tar.gz
 config = dict(sm.params.config)
@@ -31,10 +33,9 @@ problems = verify_archive(out)
 if problems:
     out.unlink()
     raise RuntimeError(f"{out}: archive does not verify: {'; '.join(problems)}")
-with open(sm.log[0], "w") as log:
-    log.write(f"{out}: {len(files)} study outputs + {', '.join(sorted(extra))}, config.yaml, "
-              f"manifest; verified\n")
-    log.write(f"source: commit {info['commit']}, {info['files']} files ({info['snapshot']})\n")
-    if info["dirty"]:
-        log.write("WARNING: the work tree has uncommitted changes; the snapshot holds them, "
-                  f"the commit does not (git status: {'; '.join(info['status'][:20])})\n")
+log.info(f"{out}: {len(files)} study outputs + {', '.join(sorted(extra))}, config.yaml, "
+         "manifest; verified")
+log.info(f"source: commit {info['commit']}, {info['files']} files ({info['snapshot']})")
+if info["dirty"]:
+    log.warning("the work tree has uncommitted changes; the snapshot holds them, the commit "
+                f"does not (git status: {'; '.join(info['status'][:20])})")

@@ -1,10 +1,9 @@
 """Adapter of rule campbell: modes.nc -> campbell.nc (rollnoise.rotation.campbell)."""
-import logging
-
 from rollnoise import datasets, rotation
+from rollnoise.progress import script_logger
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO)  # noqa: F821
 sm = snakemake  # noqa: F821
+log = script_logger(sm)
 params = sm.params.config_slice
 options = params.get("campbell", {})
 modes = datasets.read(sm.input.modes, drop=["boundary_shape"])  # radiation only
@@ -14,5 +13,5 @@ ds = rotation.campbell(
     critical_max_speed_kmh=options.get("critical_max_speed_kmh", 4000.0),
     critical_step_kmh=options.get("critical_step_kmh", 10.0),
 )
-logging.info("lowest critical speed: %s", rotation.critical_speed_summary(ds))
+log.info("lowest critical speed: %s", rotation.critical_speed_summary(ds))
 datasets.write(ds, sm.output[0], params, [sm.input.modes])

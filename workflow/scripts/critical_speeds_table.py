@@ -4,9 +4,11 @@ from pathlib import Path
 import pandas as pd
 
 from rollnoise import datasets, rotation
+from rollnoise.progress import script_logger
 from rollnoise.reports.rotation import PAPER
 
 sm = snakemake  # noqa: F821
+log = script_logger(sm)
 rows = []
 for wheel, path in zip(sm.params.wheels, sm.input.campbell, strict=True):
     row = {"wheel": wheel, **rotation.critical_speed_summary(datasets.read(path))}
@@ -14,3 +16,4 @@ for wheel, path in zip(sm.params.wheels, sm.input.campbell, strict=True):
     rows.append(row)
 Path(sm.output[0]).parent.mkdir(parents=True, exist_ok=True)
 pd.DataFrame(rows).to_csv(sm.output[0], index=False, float_format="%.6g")
+log.info(f"wrote {sm.output[0]}: {len(rows)} wheels")

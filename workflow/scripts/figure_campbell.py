@@ -5,8 +5,10 @@ from pathlib import Path
 
 from rollnoise import datasets
 from rollnoise.plots import campbell as plots
+from rollnoise.progress import script_logger
 
 sm = snakemake  # noqa: F821
+log = script_logger(sm)
 campbell = datasets.read(sm.input.campbell)
 if sm.rule == "figure_frequency_shift_gyroscopic":
     fig = plots.plot_frequency_shift_gyroscopic(campbell)
@@ -19,3 +21,4 @@ else:
                                       " (inertial frame, gyroscopic + centrifugal)")
 Path(sm.output[0]).parent.mkdir(parents=True, exist_ok=True)
 fig.savefig(sm.output[0], dpi=150)
+log.info(f"wrote {sm.output[0]}")

@@ -3,8 +3,10 @@ from pathlib import Path
 
 from rollnoise import datasets
 from rollnoise.plots import swl as plots_swl
+from rollnoise.progress import script_logger
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
+log = script_logger(sm)
 name = Path(sm.output[0]).stem
 if sm.rule == "figure_swl":
     study = datasets.read(sm.input.swl)
@@ -24,5 +26,4 @@ else:
     else:
         fig = plots_swl.plot_contact_forces(next(iter(responses.values())))
 fig.savefig(sm.output[0], dpi=150)
-with open(sm.log[0], "w") as log:
-    log.write(f"wrote {sm.output[0]}\n")
+log.info(f"wrote {sm.output[0]}")

@@ -3,8 +3,10 @@
 
 from rollnoise import datasets
 from rollnoise.plots import track as plots_track
+from rollnoise.progress import script_logger
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
+log = script_logger(sm)
 if sm.rule == "figure_track_mobility":
     fig = plots_track.plot_track_mobility(datasets.read(sm.input.track))
 elif sm.rule == "figure_track_decay":
@@ -15,5 +17,4 @@ else:
     fig = plots_track.plot_roughness(datasets.read(sm.input.roughness),
                                      datasets.read(sm.input.contact_filter))
 fig.savefig(sm.output[0], dpi=150)
-with open(sm.log[0], "w") as log:
-    log.write(f"wrote {sm.output[0]}\n")
+log.info(f"wrote {sm.output[0]}")

@@ -1,10 +1,10 @@
 """Adapter of rule mobility: modes.nc -> mobility/{speed}.nc (rollnoise.mobility)."""
 from rollnoise import datasets, mobility
-from rollnoise.progress import job_logger, timed
+from rollnoise.progress import script_logger, timed
 
 sm = snakemake  # noqa: F821
 params = sm.params.config_slice
-log = job_logger(sm.log[0], f"mobility {sm.wildcards.wheel} {sm.wildcards.speed} km/h")
+log = script_logger(sm)
 with timed(log, f"{len(params['study']['models'])} models"):
     modes = datasets.read(sm.input.modes, drop=["boundary_shape"])  # radiation only
     rigid, inputs = params["wheelset_rigid_body"], [sm.input.modes]

@@ -1,12 +1,11 @@
 """Adapter: mesh.nc + matrices.nc -> modes.nc (rollnoise.modes.modal_basis)."""
 # ruff: noqa: F821  (snakemake is injected by the script directive)
-import logging
 import time
 
 from rollnoise import datasets, modes
+from rollnoise.progress import script_logger
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True)
-logging.captureWarnings(True)
+log = script_logger(snakemake)
 start = time.perf_counter()
 mesh = datasets.read(snakemake.input.mesh)
 mats = datasets.read(snakemake.input.matrices)
@@ -15,5 +14,5 @@ basis = modes.modal_basis(mesh, mats, harmonics=range(params["harmonics"]["max"]
                           fmax=params["modes"]["fmax_hz"], workers=snakemake.threads)
 datasets.write(basis, snakemake.output[0], params,
                [snakemake.input.mesh, snakemake.input.matrices])
-logging.info("%s: %d harmonics x %d modes, %.2f s", mesh.attrs.get("name"), basis.sizes["n"],
+log.info("%s: %d harmonics x %d modes, %.2f s", mesh.attrs.get("name"), basis.sizes["n"],
              basis.sizes["mode"], time.perf_counter() - start)

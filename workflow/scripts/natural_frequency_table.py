@@ -1,10 +1,9 @@
 """Adapter: modes.nc -> natural-frequency table (CSV)."""
 # ruff: noqa: F821  (snakemake is injected by the script directive)
-import logging
-
 from rollnoise import datasets, modes
+from rollnoise.progress import script_logger
 
-logging.basicConfig(filename=snakemake.log[0], level=logging.INFO, force=True)
+log = script_logger(snakemake)
 table = modes.frequency_table(datasets.read(snakemake.input.modes))
 table.to_csv(snakemake.output[0], index=False, float_format="%.3f")
-logging.info("%d modes below fmax", len(table))
+log.info("%d modes below fmax", len(table))

@@ -9,14 +9,15 @@ for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "GOTO_
 import time
 
 from rollnoise import datasets, radiation
+from rollnoise.progress import script_logger
 
 sm = snakemake
+log = script_logger(sm)
 start = time.perf_counter()
 params = sm.params.config_slice
 rad = params["radiation"]
 mesh = datasets.read(sm.input.mesh)
 modes = datasets.read(sm.input.modes)
-lines = []
 # one-third-octave centres of the analysis range (10 Hz-10 kHz in the default study)
 centres = radiation.third_octave_centres(params["frequency"]["min_hz"],
                                          params["frequency"]["max_hz"])
@@ -25,11 +26,9 @@ ds = radiation.wheel_radiation(
     rho0=rad.get("air_density", radiation.AIR_DENSITY),
     c0=rad.get("sound_speed", radiation.SOUND_SPEED),
     elements_per_wavelength=rad.get("elements_per_wavelength", 6),
-    workers=sm.threads, log=lines.append)
+    workers=sm.threads, log=log.info)
 ds.attrs["wheel"] = sm.wildcards.wheel
 datasets.write(ds, sm.output[0], params, [sm.input.mesh, sm.input.modes])
-with open(sm.log[0], "w") as log:
-    log.write("\n".join(lines) + "\n")
-    log.write(f"{sm.wildcards.wheel}: {ds.sizes['n']} harmonics x {ds.sizes['frequency']} "
-              f"frequencies x {ds.sizes['mode']} modes, {time.perf_counter() - start:.1f} s on "
-              f"{sm.threads} processes\n")
+log.info(f"{sm.wildcards.wheel}: {ds.sizes['n']} harmonics x {ds.sizes['frequency']} "
+         f"frequencies x {ds.sizes['mode']} modes, {time.perf_counter() - start:.1f} s on "
+         f"{sm.threads} processes")

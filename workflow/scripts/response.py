@@ -10,6 +10,7 @@ os.environ["OMP_NUM_THREADS"] = "1"
 import time
 
 from rollnoise import datasets, interaction, mobility
+from rollnoise.progress import script_logger
 
 sm = snakemake
 start = time.perf_counter()
@@ -33,10 +34,9 @@ ds.attrs.update({k: mob.attrs[k] for k in ("rigid_body_source", "rigid_body_mass
 computed = time.perf_counter()
 inputs += [sm.input.contact_filter, sm.input.roughness]
 datasets.write(ds, sm.output[0], params, inputs)
-with open(sm.log[0], "w") as log:
-    log.write(f"{sm.wildcards.wheel} {speed:g} km/h: {ds.sizes['model']} models, "
-              f"{mob.sizes['n']} harmonics, {mob.sizes['pole']} poles; frequency rule "
-              f"{ds.attrs['frequency_rule']}, {ds.attrs['frequency_nodes']} nodes; "
-              f"read {loaded - start:.2f} s, mobility {modelled - loaded:.2f} s, "
-              f"response {computed - modelled:.2f} s, "
-              f"written {time.perf_counter() - computed:.2f} s\n")
+script_logger(sm).info(
+    f"{sm.wildcards.wheel} {speed:g} km/h: {ds.sizes['model']} models, "
+    f"{mob.sizes['n']} harmonics, {mob.sizes['pole']} poles; frequency rule "
+    f"{ds.attrs['frequency_rule']}, {ds.attrs['frequency_nodes']} nodes; "
+    f"read {loaded - start:.2f} s, mobility {modelled - loaded:.2f} s, "
+    f"response {computed - modelled:.2f} s, written {time.perf_counter() - computed:.2f} s")

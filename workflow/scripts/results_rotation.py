@@ -6,6 +6,7 @@ Snakemake adapter or command line:
 """
 import sys
 
+from rollnoise.progress import script_logger
 from rollnoise.reports.rotation import rotation_markdown
 
 if __name__ == "__main__" and "snakemake" not in globals():
@@ -17,3 +18,5 @@ else:
     text = rotation_markdown(dict(zip(sm.params.wheels, sm.input.campbell, strict=True)))
 with open(out, "w") as fh:
     fh.write(text)
+if "snakemake" in globals():
+    script_logger(sm).info(f"wrote {out}")

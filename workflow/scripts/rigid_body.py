@@ -1,10 +1,10 @@
 """Adapter of rule rigid_body: {wheel}/mesh.nc -> {wheel}/rigid_body.nc (rollnoise.fe)."""
 from rollnoise import datasets, fe
-from rollnoise.progress import job_logger, timed
+from rollnoise.progress import script_logger, timed
 
 sm = snakemake  # noqa: F821
 params = sm.params.config_slice
-log = job_logger(sm.log[0], f"rigid_body {sm.wildcards.wheel}")
+log = script_logger(sm)
 with timed(log, "mass and inertia"):
     mesh = datasets.read(sm.input.mesh)
     ds = fe.rigid_body_dataset(mesh, params["material"]["density"], source=str(sm.input.mesh))

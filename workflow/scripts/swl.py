@@ -1,7 +1,9 @@
 """Rule swl: response/{speed}.nc of a wheel + radiation -> {wheel}/swl.nc (rollnoise.soundpower)."""
 from rollnoise import datasets, radiation, soundpower
+from rollnoise.progress import script_logger
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
+log = script_logger(sm)
 params = sm.params.config_slice
 responses = [datasets.read(p) for p in sm.input.responses]
 if params["radiation"].get("table"):
@@ -11,5 +13,4 @@ else:
 ds = soundpower.swl_dataset(responses, rad, params["radiation"], params["frequency"],
                             wheel=sm.wildcards.wheel)
 datasets.write(ds, sm.output[0], params, [*sm.input.responses, sm.input.radiation])
-with open(sm.log[0], "w") as log:
-    log.write(ds["lwa"].to_dataframe().to_string() + "\n")
+log.info("overall levels:\n" + ds["lwa"].to_dataframe().to_string())

@@ -1,7 +1,9 @@
 """Rule swl_study: {wheel}/swl.nc -> study swl.nc, tables overall_swl.csv, swl_differences.csv."""
 from rollnoise import datasets, soundpower
+from rollnoise.progress import script_logger
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
+log = script_logger(sm)
 per_wheel = {w: datasets.read(p) for w, p in zip(sm.params.wheels, sm.input.swl, strict=True)}
 study = soundpower.study_dataset(per_wheel)
 datasets.write(study, sm.output.swl, {"wheels": list(sm.params.wheels)}, sm.input.swl)
@@ -11,5 +13,4 @@ if "eulerian" in study["model"].values:
 else:
     with open(sm.output.differences, "w") as out:
         out.write("# no eulerian model in study.models: no differences\n")
-with open(sm.log[0], "w") as log:
-    log.write(f"wrote {sm.output.swl}\n")
+log.info(f"wrote {sm.output.swl}")
