@@ -5,8 +5,10 @@ Modes come from ``rollnoise.modes`` when it is available, else smooth synthetic 
 same number of modes (12 per n, as the straight-web wheel below 15 kHz) so the cost is the same.
 ``--inputs DIR`` takes ``DIR/mesh.nc`` and ``DIR/modes.nc`` of a study instead (e.g.
 ``results/curved_web``). ``--against REV`` also runs ``src/rollnoise/radiation.py`` of git
-revision REV in the same run (same inputs, same machine load) and prints the CPU-time ratio and
-the largest relative differences of σ and R_n. CPU time includes the worker processes.
+revision REV (a revision where the radiation stage is that one module, before the
+``rollnoise.radiation`` package) in the same run (same inputs, same machine load) and prints
+the CPU-time ratio and the largest relative differences of σ and R_n. CPU time includes the
+worker processes.
 
     OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python benchmarks/bench_radiation.py [workers]
         [--inputs results/curved_web] [--against e0fed1a]
@@ -56,8 +58,11 @@ def modes_for(mesh, n_values, count=12):
 
 def module_at(rev, tmp):
     """rollnoise.radiation as of git revision ``rev`` (imported under another name)."""
-    source = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:src/rollnoise/radiation.py"],
-                            check=True, capture_output=True, text=True).stdout
+    shown = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:src/rollnoise/radiation.py"],
+                           capture_output=True, text=True)
+    if shown.returncode != 0:
+        sys.exit(f"--against {rev}: no single-module src/rollnoise/radiation.py at that revision")
+    source = shown.stdout
     path = Path(tmp) / "radiation_at_rev.py"
     path.write_text(source)
     spec = importlib.util.spec_from_file_location("radiation_at_rev", path)
