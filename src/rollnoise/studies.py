@@ -298,6 +298,7 @@ class StudyPlan:
         self.base, self.studies, self.results = config, dict(studies), results
         self.wheels_dir = config.get("wheels_dir", "config/wheels")
         self._configs: dict[tuple[str, str], dict] = {}
+        self._touched: dict[tuple, bool] = {}
 
     def config(self, study: str | None = None, variant: str | None = None) -> Mapping:
         """The config of ``variant`` of ``study`` (the main config for ``None``)."""
@@ -320,6 +321,12 @@ class StudyPlan:
 
     def touches(self, study: str, variant: str, stage: str, wheel: str | None = None) -> bool:
         """Whether ``variant`` of ``study`` changes anything ``stage`` (for ``wheel``) reads."""
+        key = (study, variant, stage, wheel)
+        if key not in self._touched:
+            self._touched[key] = self._touches(study, variant, stage, wheel)
+        return self._touched[key]
+
+    def _touches(self, study, variant, stage, wheel):
         from rollnoise.slices import SLICES
 
         if stage == "profile":
