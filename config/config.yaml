@@ -23,7 +23,7 @@ frequency:
   grid: adaptive        # adaptive: pole-aware quadrature per response job | uniform: step_hz bins
   adaptive:
     points_per_bandwidth: 4   # Gauss nodes per half-power bandwidth of every pole
-    points_per_decade: 3      # Gauss nodes per decade of distance in a pole's tails
+    points_per_decade: 5      # Gauss nodes per decade of distance in a pole's tails
     max_width: 0.02           # widest panel, fraction of its frequency
   step_hz: 0.1          # uniform grid (the paper's 0.1 Hz) and the track dataset's grid
 

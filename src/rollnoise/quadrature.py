@@ -59,7 +59,7 @@ from rollnoise.gauss import gauss_legendre
 
 GRIDS = ("adaptive", "uniform")
 #: default adaptive parameters (config ``frequency.adaptive``)
-DEFAULTS = {"points_per_bandwidth": 4.0, "points_per_decade": 3.0, "max_width": 0.02}
+DEFAULTS = {"points_per_bandwidth": 4.0, "points_per_decade": 5.0, "max_width": 0.02}
 #: core half-width in units of the pole's half-width γ
 CORE = 1.0
 #: the smallest half-width used (Hz, and 1e-8 of the frequency): undamped or rigid-body poles

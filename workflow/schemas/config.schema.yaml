@@ -75,7 +75,7 @@ properties:
         description: parameters of the adaptive frequency rule (grid adaptive)
         properties:
           points_per_bandwidth: {type: number, minimum: 1, maximum: 64, default: 4, description: "Gauss nodes per half-power bandwidth 2*gamma around every pole"}
-          points_per_decade: {type: number, minimum: 1, maximum: 64, default: 3, description: "Gauss nodes per decade of distance from a pole in its tails"}
+          points_per_decade: {type: number, minimum: 1, maximum: 64, default: 5, description: "Gauss nodes per decade of distance from a pole in its tails"}
           max_width: {type: number, minimum: 1.0e-4, maximum: 0.25, default: 0.02, description: "widest panel as a fraction of its frequency"}
   material:
     type: object
