@@ -86,6 +86,12 @@ track:
     pad_stiffness: 5.0e+7             # N/m per sleeper
     ballast_stiffness: 3.5e+7         # N/m per half sleeper
     ballast_loss_factor: 2.0
+  # MODEL ASSUMPTION: the sleepers' radiating top face per rail (total rolling noise), half of a
+  # 2.5 m x 0.25 m monobloc concrete sleeper (representative, not from a data sheet); radiates
+  # as a baffled rectangular piston (rollnoise.rail.piston_radiation_efficiency).
+  sleeper_radiation:
+    length: 1.25                # m, along the sleeper (across the track), per rail
+    width: 0.25                 # m, along the track
 
 contact:
   load: 5.0e+4                  # N, static normal load per wheel

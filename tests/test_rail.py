@@ -100,16 +100,29 @@ def _far_field_efficiency(f, a, b, c0=343.0):
     return k**2 * a * b / (4 * np.pi**2) * np.sum(d**2 * np.sin(t) * wt[:, None] * wp[None, :])
 
 
-def test_piston_efficiency_equals_the_far_field_power_and_its_limits():
+SLEEPER_FACE = (1.25, 0.25)               # half a monobloc sleeper's top face (m)
+
+
+def test_sleeper_piston_efficiency_equals_the_far_field_power():
     """Sleeper radiation model (a baffled rectangular piston): the near-field Rayleigh integral
-    against the far-field power of the same piston (an independent formula), the low-frequency
-    limit k²S/(2π) and σ → 1 at high frequency."""
-    a, b = 1.25, 0.25                      # half a sleeper's top face
+    against the far-field power of the same piston (an independent formula)."""
+    a, b = SLEEPER_FACE
     f = np.array([50.0, 200.0, 1000.0, 3000.0])
     sigma = rail.piston_radiation_efficiency(f, a, b)
     np.testing.assert_allclose(sigma, [_far_field_efficiency(x, a, b) for x in f], rtol=1e-9)
-    k = 2 * np.pi * 5.0 / 343.0
-    low = rail.piston_radiation_efficiency(5.0, a, b)[0]
+
+
+@pytest.mark.parametrize("frequency", [2.0, 5.0])
+def test_sleeper_piston_efficiency_low_frequency_limit(frequency):
+    """σ → k²S/(2π) for k√S ≪ 1 (a baffled piston small compared with the wavelength)."""
+    a, b = SLEEPER_FACE
+    k = 2 * np.pi * frequency / 343.0
+    low = rail.piston_radiation_efficiency(frequency, a, b)[0]
     assert abs(low / (k**2 * a * b / (2 * np.pi)) - 1) < 1e-3
+
+
+def test_sleeper_piston_efficiency_tends_to_one_at_high_ka():
+    """σ → 1 for k·min(a, b) ≫ 1 (k b = 37–73 here)."""
+    a, b = SLEEPER_FACE
     high = rail.piston_radiation_efficiency(np.array([8000.0, 10000.0, 16000.0]), a, b)
     assert np.all(np.abs(high - 1) < 0.01)

@@ -13,6 +13,7 @@ import numpy as np
 import xarray as xr
 
 from rollnoise.plots_swl import MODEL_LABELS
+from rollnoise.total import SOURCES, rotation_effect_fraction
 
 REPORT_SPEEDS = (80.0, 160.0, 350.0, 500.0)
 #: paper's values (Knuth et al. 2023, §5), as summarised in docs/physics.md
@@ -59,8 +60,10 @@ def _at(da, speed):
     return float(da.sel(speed_kmh=speed)) if speed in _speeds(da) else np.nan
 
 
-def results_markdown(study: xr.Dataset, config_source: str = "config/config.yaml") -> str:
-    """The report text (Markdown) of a study swl.nc (soundpower.study_dataset)."""
+def results_markdown(study: xr.Dataset, config_source: str = "config/config.yaml",
+                     total: xr.Dataset | None = None) -> str:
+    """The report text (Markdown) of a study swl.nc (soundpower.study_dataset), with the
+    section "Total rolling noise" when ``total`` (total_swl.nc, rollnoise.total) is given."""
     wheels = [str(w) for w in study["wheel"].values]
     models = [str(m) for m in study["model"].values]
     speeds = _speeds(study)
@@ -113,6 +116,8 @@ def results_markdown(study: xr.Dataset, config_source: str = "config/config.yaml
         out += _band_differences(study, wheels, models)
     out += _wheelset(study, wheels, models, shown, speeds)
     out += _frames(study, wheels, models, shown)
+    if total is not None:
+        out += total_section(total)
     return "\n".join(out) + "\n"
 
 
@@ -167,3 +172,51 @@ def _frames(study, wheels, models, shown):
     return ["## Inertial versus rotating frame: LWA(rotating frame) − LWA(inertial), moving "
             "load (dB)", "", _table(["wheel"] + [f"{v:g} km/h" for v in shown]
                                     + ["range", "paper"], rows), ""]
+
+
+#: the rotation effects whose survival in the total is reported (model − eulerian)
+TOTAL_EFFECTS = ("nonrotating", "moving_load", "eulerian_stress_stiffening")
+TOTAL_SPEEDS = (80.0, 160.0, 350.0)
+
+
+def total_section(total: xr.Dataset) -> list[str]:
+    """Section "Total rolling noise" of total_swl.nc: per wheel the LWA of each source at the
+    TWINS speeds (Eulerian model) and, per rotation effect, ΔLWA of the wheel alone, of the
+    total and their ratio (rollnoise.total.rotation_effect_fraction)."""
+    speeds = _speeds(total)
+    shown = [v for v in TOTAL_SPEEDS if v in speeds] or sorted({speeds[0], speeds[-1]})
+    wheels = [str(w) for w in total["wheel"].values]
+    models = [str(m) for m in total["model"].values]
+    model = "eulerian" if "eulerian" in models else models[0]
+    out = ["## Total rolling noise", "",
+           "Sound power of one wheel–rail contact: the wheel (as above), the rail "
+           "(W = ρ0 c0 σ b ∫⟨v²⟩dx per bending direction, σ and b from the rail's 2.5-D BEM) "
+           "and the half sleepers under it (W = ρ0 c0 σ_s S Σ⟨v²⟩, a baffled piston of "
+           f"{total.attrs.get('sleeper_length', float('nan')):g} m × "
+           f"{total.attrs.get('sleeper_width', float('nan')):g} m), from `total_swl.nc` "
+           "(docs/physics.md, \"Total rolling noise\").", "",
+           f"### LWA per source, {MODEL_LABELS.get(model, model)} model (dB(A) re 1e-12 W)", ""]
+    rows = [[w, s] + [f"{_at(total['lwa'].sel(wheel=w, model=model, source=s), v):.1f}"
+                      for v in shown]
+            for w in wheels for s in SOURCES]
+    out += [_table(["wheel", "source"] + [f"{v:g} km/h" for v in shown], rows), ""]
+    effects = [m for m in TOTAL_EFFECTS if m in models]
+    if "lwa_difference" not in total or not effects:
+        return out + ["Rotation effect in the total: not computed (the study needs `eulerian` "
+                      "and one of " + ", ".join(f"`{m}`" for m in TOTAL_EFFECTS) + ").", ""]
+    out += ["### Rotation effect in the total: ΔLWA to Eulerian (dB), wheel alone → total "
+            "(fraction that survives)", ""]
+    rows = []
+    for w in wheels:
+        for m in effects:
+            d = total["lwa_difference"].sel(wheel=w, model=m)
+            frac = rotation_effect_fraction(total, m, w)
+            cells = []
+            for v in shown:
+                f = _at(frac, v)
+                cells.append(f"{_fmt(_at(d.sel(source='wheel'), v))} → "
+                             f"{_fmt(_at(d.sel(source='total'), v))}"
+                             + (f" ({f:.0%})" if np.isfinite(f) else ""))
+            rows.append([w, f"{MODEL_LABELS.get(m, m)} − Eulerian"] + cells)
+    out += [_table(["wheel", "effect"] + [f"{v:g} km/h" for v in shown], rows), ""]
+    return out

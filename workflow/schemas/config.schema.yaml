@@ -145,7 +145,7 @@ properties:
       rail properties per unit length, pad and ballast per support (sleeper) spacing
     required: [support_spacing, sleeper_mass, rail_mass_per_length, rail_shear_stiffness,
                rail_shear_coefficient, rail_loss_factor, pad_loss_factor, cross_factor,
-               vertical, lateral]
+               vertical, lateral, sleeper_radiation]
     properties:
       support_spacing: {$ref: "#/$defs/positive", description: "sleeper spacing d (m)"}
       sleeper_mass: {$ref: "#/$defs/positive", description: "half-sleeper mass M_s (kg)"}
@@ -161,6 +161,16 @@ properties:
         description: "c in the cross mobility Y_vl = c*sqrt(Y_v*Y_l) (1); model assumption"
       vertical: {$ref: "#/$defs/track_direction", description: vertical bending and support}
       lateral: {$ref: "#/$defs/track_direction", description: lateral bending and support}
+      sleeper_radiation:
+        type: object
+        additionalProperties: false
+        description: >-
+          the sleepers' radiating top face per rail (a baffled rectangular piston; total
+          rolling noise only); model assumption
+        required: [length, width]
+        properties:
+          length: {$ref: "#/$defs/positive", description: "radiating length of the (half) sleeper per rail, across the track (m)"}
+          width: {$ref: "#/$defs/positive", description: "radiating width of the sleeper, along the track (m)"}
   contact:
     type: object
     additionalProperties: false

@@ -1,0 +1,212 @@
+"""Total rolling noise (rollnoise.total): wheel + rail + sleeper sound power of one contact.
+
+Synthetic response datasets (random positive band velocities of the shape the response stage
+writes), the wheel's swl.nc from the sound-power stage's own function, and a synthetic
+rail_radiation.nc with the BEM stage's variables."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from rollnoise import bands, datasets, soundpower, total, track
+from rollnoise.config import ConfigError
+from workflow_helpers import ROOT
+
+MODELS = ["nonrotating", "eulerian"]
+SPEEDS = [80.0, 160.0]
+TRACK = {**yaml.safe_load((ROOT / "config/config.yaml").read_text())["track"]}
+RADIATION = {"model": "efficiency", "air_density": 1.2, "sound_speed": 343.0}
+
+
+def _bands():
+    return bands.third_octave_bands(50.0, 5000.0)
+
+
+def _response(speed, rng, rail_scale=1.0, sleeper_scale=1.0):
+    b = _bands()
+    nb = b["nominal"].size
+    coords = {"model": MODELS, "n": [0, 1, 2], "band": b["nominal"],
+              "band_centre": ("band", b["centre"]), "component": ["radial", "axial"],
+              "direction": ["vertical", "lateral"]}
+    ms = 10.0 ** rng.uniform(-9, -5, (2, 3, nb, 2))
+    rail = rail_scale * 10.0 ** rng.uniform(-8, -4, (2, nb, 2))
+    sleeper = sleeper_scale * 10.0 ** rng.uniform(-9, -5, (2, nb))
+    return xr.Dataset({
+        "mean_square_velocity": (("model", "n", "band", "component"), ms, {"units": "m2 s-2"}),
+        "rail_integrated_mean_square_velocity": (("model", "band", "direction"), rail,
+                                                 {"units": "m3 s-2"}),
+        "sleeper_summed_mean_square_velocity": (("model", "band"), sleeper, {"units": "m2 s-2"}),
+        "band_in_grid": ("band", np.ones(nb, np.int8)),
+    }, coords=coords, attrs={"speed_kmh": speed, "S_radial": 0.05, "S_axial": 0.6})
+
+
+def _wheel_radiation():
+    b = _bands()
+    sigma = np.clip((b["centre"] / 2000.0) ** 2, 0, 1)
+    return xr.Dataset({
+        "sigma_radial": (("n", "frequency"), np.tile(sigma, (3, 1))),
+        "sigma_axial": (("n", "frequency"), np.tile(0.5 * sigma, (3, 1)))},
+        coords={"n": [0, 1, 2], "frequency": b["centre"]})
+
+
+def _rail_radiation(wavenumber_ratio=False):
+    b = _bands()
+    f = b["centre"]
+    sigma = np.stack([np.clip((f / 800.0) ** 2, 0, 1.1), np.clip((f / 1200.0) ** 2, 0, 1.1)])
+    coords = {"direction": ["vertical", "lateral"], "frequency": f}
+    if wavenumber_ratio:
+        beta = np.linspace(0.0, 3.0, 7)
+        coords["wavenumber_ratio"] = beta
+        data = sigma[:, :, None] * (1.0 + beta)[None, None, :]
+        eff = (("direction", "frequency", "wavenumber_ratio"), data)
+    else:
+        eff = (("direction", "frequency"), sigma)
+    return xr.Dataset({"radiation_efficiency": (*eff, {"units": "1"}),
+                       "radiating_width": ("direction", [0.15, 0.07], {"units": "m"})},
+                      coords=coords)
+
+
+TRACK_PARAMS = {**TRACK, "sleeper_radiation": {"length": 1.25, "width": 0.25}}
+
+
+def _study(seed=0, **scales):
+    rng = np.random.default_rng(seed)
+    responses = [_response(v, rng, **scales) for v in SPEEDS]
+    swl = soundpower.swl_dataset(responses, _wheel_radiation(), RADIATION, {}, wheel="w")
+    return swl, responses
+
+
+def _total(seed=0, rail_radiation=None, **scales):
+    swl, responses = _study(seed, **scales)
+    ds = total.total_swl_dataset({"w": swl}, {"w": responses},
+                                 rail_radiation if rail_radiation is not None
+                                 else _rail_radiation(), TRACK_PARAMS, RADIATION)
+    return ds, swl, responses
+
+
+def test_total_swl_total_is_the_energy_sum():
+    ds, _, _ = _total()
+    p = ds["sound_power"]
+    parts = p.sel(source="wheel") + p.sel(source="rail") + p.sel(source="sleeper")
+    np.testing.assert_array_equal(p.sel(source="total").values, parts.values)
+    level = 10 * np.log10(sum(10 ** (ds["swl"].sel(source=s) / 10)
+                              for s in ("wheel", "rail", "sleeper")))
+    np.testing.assert_allclose(ds["swl"].sel(source="total"), level, rtol=0, atol=1e-10)
+    assert set(ds["lwa"].dims) == {"wheel", "model", "speed_kmh", "source"}
+    assert ds["sound_power"].dims == ("wheel", "model", "speed_kmh", "band", "source")
+
+
+def test_total_swl_rail_and_sleeper_follow_their_formulas():
+    """W_rail = ρ0c0 Σ_d σ_d b_d ∫⟨v_d²⟩dx and W_sleeper = ρ0c0 σ_s S Σ⟨v²⟩, written out."""
+    ds, _, responses = _total()
+    rr = _rail_radiation()
+    resp = responses[1]
+    rho_c = 1.2 * 343.0
+    sigma = rr["radiation_efficiency"].values                        # (direction, band)
+    width = rr["radiating_width"].values
+    v = resp["rail_integrated_mean_square_velocity"].sel(model="eulerian").values
+    expect = rho_c * (sigma.T * width * v).sum(axis=1)
+    got = ds["sound_power"].sel(wheel="w", model="eulerian", speed_kmh=160.0, source="rail")
+    np.testing.assert_allclose(got, expect, rtol=1e-13)
+    centres = _bands()["centre"]
+    from rollnoise import rail
+    sigma_s = rail.piston_radiation_efficiency(centres, 1.25, 0.25)
+    s = resp["sleeper_summed_mean_square_velocity"].sel(model="eulerian").values
+    got = ds["sound_power"].sel(wheel="w", model="eulerian", speed_kmh=160.0, source="sleeper")
+    np.testing.assert_allclose(got, rho_c * sigma_s * 1.25 * 0.25 * s, rtol=1e-13)
+
+
+def test_total_swl_source_switched_off_drops_out():
+    ds, _, _ = _total(rail_scale=0.0)
+    p = ds["sound_power"]
+    assert np.all(p.sel(source="rail") == 0)
+    assert np.all(ds["swl"].sel(source="rail") == soundpower.LEVEL_FLOOR_DB)
+    np.testing.assert_array_equal(p.sel(source="total"),
+                                  p.sel(source="wheel") + p.sel(source="sleeper"))
+    quiet, _, _ = _total(rail_scale=0.0, sleeper_scale=0.0)
+    np.testing.assert_array_equal(quiet["sound_power"].sel(source="total"),
+                                  quiet["sound_power"].sel(source="wheel"))
+    np.testing.assert_array_equal(quiet["lwa"].sel(source="total"),
+                                  quiet["lwa"].sel(source="wheel"))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_total_swl_lwa_of_the_total_is_at_least_each_source(seed):
+    ds, _, _ = _total(seed)
+    lwa = ds["lwa"]
+    for s in ("wheel", "rail", "sleeper"):
+        assert np.all(lwa.sel(source="total") >= lwa.sel(source=s))
+    # and at most the sum of three equal sources (+4.77 dB) above the loudest
+    loudest = lwa.sel(source=["wheel", "rail", "sleeper"]).max("source")
+    assert np.all(lwa.sel(source="total") <= loudest + 10 * np.log10(3) + 1e-9)
+
+
+def test_total_swl_wheel_source_equals_the_wheel_swl_bit_for_bit(tmp_path):
+    swl, responses = _study(3)
+    path = datasets.write(swl, tmp_path / "swl.nc")
+    swl = datasets.read(path)
+    ds = total.total_swl_dataset({"w": swl}, {"w": responses}, _rail_radiation(),
+                                 TRACK_PARAMS, RADIATION)
+    wheel = ds.sel(wheel="w", source="wheel")
+    np.testing.assert_array_equal(wheel["lwa"].transpose("model", "speed_kmh").values,
+                                  swl["lwa"].transpose("model", "speed_kmh").values)
+    np.testing.assert_array_equal(wheel["swl"].transpose("model", "speed_kmh", "band").values,
+                                  swl["swl_band"].transpose("model", "speed_kmh", "band").values)
+    np.testing.assert_array_equal(
+        ds["lwa_difference"].sel(wheel="w", source="wheel").transpose("model", "speed_kmh"),
+        swl["lwa_difference"].transpose("model", "speed_kmh"))
+    out = datasets.write(ds, tmp_path / "total_swl.nc")      # labels and finiteness checked
+    assert datasets.read(out)["sound_power"].attrs["units"] == "W"
+
+
+def test_total_swl_every_variable_has_units_and_long_name():
+    ds, _, _ = _total()
+    datasets.check_labels(ds, "total_swl")
+    datasets.check_finite(ds, "total_swl")
+
+
+def test_total_swl_rail_efficiency_at_the_least_decaying_waves_ratio():
+    """σ(β) = σ0 (1 + β) in the synthetic dataset: the stage must read it at the β of the
+    track's least-decaying wave (clipped to the dataset's range 0..3)."""
+    ds, _, _ = _total(rail_radiation=_rail_radiation(wavenumber_ratio=True))
+    centres = _bands()["centre"]
+    plain = _rail_radiation()["radiation_efficiency"].values
+    for i, d in enumerate(("vertical", "lateral")):
+        beta = np.clip(total.least_decaying_wavenumber_ratio(centres, TRACK, d, 343.0), 0, 3)
+        np.testing.assert_allclose(ds["rail_radiation_efficiency"].sel(direction=d),
+                                   plain[i] * (1 + beta), rtol=1e-12)
+
+
+def test_total_swl_wavenumber_ratio_is_the_least_decaying_wave():
+    f = np.geomspace(50, 5000, 30)
+    for d in ("vertical", "lateral"):
+        beta = total.least_decaying_wavenumber_ratio(f, TRACK, d, 343.0)
+        k, _ = track.direction_waves(f, TRACK, d)
+        # the wave read decays least: its decay is track.wave_decay_rate
+        chosen = np.where(np.isclose(np.abs(k[0].real) / (2 * np.pi * f / 343.0), beta),
+                          np.abs(k[0].imag), np.abs(k[1].imag))
+        np.testing.assert_allclose(20 * np.log10(np.e) * chosen,
+                                   track.wave_decay_rate(f, TRACK, d), rtol=1e-12)
+        # the rail's bending wave is supersonic above its coincidence frequency
+        # f_c = (c0²/2π) √(ρA/EI) (57 Hz vertical, 140 Hz lateral): β < 1 there
+        ei = TRACK[d]["rail_bending_stiffness"]
+        f_c = 343.0**2 / (2 * np.pi) * np.sqrt(TRACK["rail_mass_per_length"] / ei)
+        assert np.all(beta[f > 2 * f_c] < 1) and np.all(beta[f < f_c / 2] > 1)
+
+
+def test_total_swl_rejects_a_bad_sleeper_face():
+    with pytest.raises(ConfigError, match="track.sleeper_radiation.width"):
+        total.check_sleeper_radiation({"sleeper_radiation": {"length": 1.25, "width": 0}})
+    with pytest.raises(ConfigError, match="track.sleeper_radiation is missing"):
+        total.check_sleeper_radiation({})
+
+
+def test_total_swl_needs_the_track_velocities():
+    swl, responses = _study()
+    stripped = [r.drop_vars("sleeper_summed_mean_square_velocity") for r in responses]
+    with pytest.raises(ValueError, match="sleeper_summed_mean_square_velocity"):
+        total.total_swl_dataset({"w": swl}, {"w": stripped}, _rail_radiation(), TRACK_PARAMS,
+                                RADIATION)
