@@ -27,6 +27,7 @@ include: "workflow/rules/mobility.smk"
 include: "workflow/rules/track.smk"
 include: "workflow/rules/radiation.smk"
 include: "workflow/rules/response.smk"
+include: "workflow/rules/total.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/archive.smk"
 

@@ -36,6 +36,8 @@ BAD = [
     ("damping_one", {"damping": {"n1": 1.0}}, "damping.n1", "< 1"),
     ("damping_negative", {"damping": {"n0": -0.01}}, "damping.n0", ">= 0"),
     ("negative_harmonics", {"harmonics": {"max": -1}}, "harmonics.max", ">= 0"),
+    ("sleeper_face_zero", {"track": {"sleeper_radiation": {"width": 0.0}}},
+     "track.sleeper_radiation.width", "> 0"),
     ("missing_wheel", {"study": {"wheels": ["no_such_wheel"]}}, "study.wheels[0]",
      "straight_web"),
     ("unknown_model", {"study": {"models": ["eulerian", "lagrangian"]}}, "study.models[1]",

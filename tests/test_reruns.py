@@ -25,8 +25,11 @@ pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 # stage rules upstream of the track-side of the chain: a roughness or pad change must not
 # schedule any of them
 WHEEL_STAGES = {"mesh", "matrices", "modes", "campbell", "mobility"}
-# sound power per wheel, its aggregation over wheels (study tables) and the results summary
-SWL_AGGREGATES = {"swl", "swl_study", "results_report"}
+# sound power per wheel, its aggregation over wheels (study tables), the total rolling noise
+# (wheel + rail + sleepers) and the results summary
+SWL_AGGREGATES = {"swl", "swl_study", "total_swl", "results_report"}
+# the rail's 2.5-D BEM: only a change of its own config section (the rail profile) reruns it
+RAIL_BEM = "rail_radiation"
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +68,57 @@ def test_roughness_change_schedules_no_wheel_stage(repo):
     # everything scheduled is the roughness itself or downstream of it
     allowed = {"roughness", "contact_filter", "response"} | SWL_AGGREGATES
     assert all(j.rule in allowed or _is_figure(j) or "/tables/" in j.output[0] for j in jobs)
+
+
+def test_roughness_change_reruns_the_totals_never_the_rail_bem(repo):
+    rules = _rules(_with_change(repo, "roughness", {"roughness": {"extrapolation": "slope"}}))
+    assert "total_swl" in rules, rules
+    assert RAIL_BEM in _all_rules(repo) and RAIL_BEM not in rules, rules
+
+
+def _numeric_leaf(section, path=()):
+    """(path, value) of the first number in a config section (depth first)."""
+    for key, value in section.items():
+        if isinstance(value, dict):
+            found = _numeric_leaf(value, (*path, key))
+            if found:
+                return found
+        elif isinstance(value, int | float) and not isinstance(value, bool) and value > 0:
+            return (*path, key), value
+    return None
+
+
+def test_rail_profile_change_schedules_the_rail_bem_and_what_follows_only(repo):
+    """A change of the rail_radiation section (the rail's cross-section and its BEM): the BEM,
+    the totals, their figures and the report; no response, no wheel sound power."""
+    section = yaml.safe_load((repo / "config/config.yaml").read_text())[RAIL_BEM]
+    path, value = _numeric_leaf(section)
+    change = {}
+    node = change
+    for key in path[:-1]:
+        node = node.setdefault(key, {})
+    node[path[-1]] = value * 1.05 if isinstance(value, float) else value + 1
+    jobs = _with_change(repo, "rail_profile", {RAIL_BEM: change})
+    rules = _rules(jobs)
+    assert {RAIL_BEM, "total_swl", "results_report"} <= rules, rules
+    assert all(j.rule in {RAIL_BEM, "total_swl", "results_report"} or _is_figure(j)
+               for j in jobs), rules
+    figures = {p for j in jobs if _is_figure(j) for p in j.output}
+    assert figures and all("/figures/total_" in p or RAIL_BEM in p for p in figures), figures
+
+
+def test_added_speed_reruns_that_speeds_responses_and_the_totals(repo):
+    jobs = _speed_jobs(repo)
+    rules = _rules(jobs)
+    assert "total_swl" in rules and RAIL_BEM not in rules, rules
+    assert {j.wildcards["speed"] for j in jobs if j.rule == "response"} == {"150"}
+
+
+def test_sleeper_face_change_reruns_only_the_totals(repo):
+    jobs = _with_change(repo, "sleeper", {"track": {"sleeper_radiation": {"width": 0.3}}})
+    rules = _rules(jobs)
+    assert "total_swl" in rules, rules
+    assert all(j.rule in {"total_swl", "results_report"} or _is_figure(j) for j in jobs), rules
 
 
 def test_pad_stiffness_schedules_track_and_downstream_only(repo):

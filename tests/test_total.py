@@ -210,3 +210,72 @@ def test_total_swl_needs_the_track_velocities():
     with pytest.raises(ValueError, match="sleeper_summed_mean_square_velocity"):
         total.total_swl_dataset({"w": swl}, {"w": stripped}, _rail_radiation(), TRACK_PARAMS,
                                 RADIATION)
+
+
+def test_total_swl_figures_and_report_section(tmp_path):
+    """The figure functions run on a study without the TWINS speeds (they fall back to its
+    own) and the report's section quotes total_swl.nc's numbers."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from rollnoise import plots_total, results_report
+
+    ds, _, _ = _total()
+    for k, fig in enumerate([plots_total.plot_total_spectra(ds, "w"),
+                             plots_total.plot_total_spectra(ds, "w", a_weighted=False),
+                             plots_total.plot_total_difference_vs_speed(ds)]):
+        fig.savefig(tmp_path / f"{k}.png", dpi=40)
+        assert (tmp_path / f"{k}.png").stat().st_size > 1000
+    text = "\n".join(results_report.total_section(ds))
+    assert "## Total rolling noise" in text
+    lwa = ds["lwa"].sel(wheel="w", model="eulerian", speed_kmh=80.0)
+    row = next(line for line in text.splitlines() if line.startswith("| w | rail |"))
+    assert f"{float(lwa.sel(source='rail')):.1f}" in row
+    d = ds["lwa_difference"].sel(wheel="w", model="nonrotating", speed_kmh=80.0)
+    row = next(line for line in text.splitlines() if "non-rotating − Eulerian" in line)
+    assert f"{float(d.sel(source='wheel')):+.2f} → {float(d.sel(source='total')):+.2f}" in row
+
+
+def test_total_swl_rotation_effect_fraction():
+    ds, _, _ = _total()
+    frac = total.rotation_effect_fraction(ds, "nonrotating", "w")
+    d = ds["lwa_difference"].sel(wheel="w", model="nonrotating")
+    np.testing.assert_allclose(frac, d.sel(source="total") / d.sel(source="wheel"))
+    # with the same track vibration for both models the track adds the same power to each:
+    # the total's difference is smaller than the wheel's and of the same sign
+    swl, responses = _study()
+    same = []
+    for r in responses:
+        r = r.copy(deep=True)
+        for name in ("rail_integrated_mean_square_velocity",
+                     "sleeper_summed_mean_square_velocity"):
+            r[name].loc[{"model": "nonrotating"}] = r[name].sel(model="eulerian")
+        same.append(r)
+    ds = total.total_swl_dataset({"w": swl}, {"w": same}, _rail_radiation(), TRACK_PARAMS,
+                                 RADIATION)
+    d = ds["lwa_difference"].sel(wheel="w", model="nonrotating")
+    frac = total.rotation_effect_fraction(ds, "nonrotating", "w")
+    assert np.all((frac >= 0) & (frac <= 1)), frac.values
+
+
+@pytest.mark.workflow
+@pytest.mark.slow
+def test_total_swl_tiny_study_produces_the_dataset_figures_and_report(tiny_study):
+    repo, _ = tiny_study
+    ds = datasets.read(repo / "results/total_swl.nc")
+    swl = datasets.read(repo / "results/straight_web/swl.nc")
+    assert list(ds["source"].values) == list(total.SOURCES)
+    np.testing.assert_array_equal(
+        ds["lwa"].sel(wheel="straight_web", source="wheel").transpose("model", "speed_kmh"),
+        swl["lwa"].transpose("model", "speed_kmh"))
+    for name in ("total_swl_spectra_straight_web", "total_lwa_difference_vs_speed"):
+        assert (repo / f"results/figures/{name}.png").stat().st_size > 10_000, name
+    text = (repo / "results/results.md").read_text()
+    section = text[text.index("## Total rolling noise"):]
+    v = float(ds["speed_kmh"][0])
+    lwa = ds["lwa"].sel(wheel="straight_web", model="eulerian", speed_kmh=v)
+    for source in total.SOURCES:
+        row = next(line for line in section.splitlines()
+                   if line.startswith(f"| straight_web | {source} |"))
+        assert f"{float(lwa.sel(source=source)):.1f}" in row, (source, row)
+    assert "non-rotating − Eulerian" in section

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import matplotlib.pyplot as plt
+import numpy as np
 import xarray as xr
 
 from rollnoise import bands
@@ -28,20 +29,26 @@ def plot_total_spectra(total: xr.Dataset, wheel: str, model: str = "eulerian",
                        speeds: Sequence[float] = SPECTRA_SPEEDS,
                        a_weighted: bool = True) -> plt.Figure:
     """A-weighted (``a_weighted``) band SWL of wheel, rail, sleepers and their total for one
-    wheel and wheel model, one panel per speed (the TWINS source breakdown); the legend gives
+    wheel and wheel model, one panel per speed of ``speeds`` the study has (the TWINS source
+    breakdown; without any of them its lowest, middle and highest speed); the legend gives
     each source's LWA."""
     ds = total.sel(wheel=wheel, band=_in_overall(total))
-    have = [float(v) for v in ds["speed_kmh"].values]
+    have = sorted(float(v) for v in ds["speed_kmh"].values)
+    # a study without the TWINS speeds shows its lowest, middle and highest speed instead
+    speeds = [float(v) for v in speeds if float(v) in have] or \
+        sorted({have[0], have[len(have) // 2], have[-1]})
     fig, axes = plt.subplots(1, len(speeds), figsize=(4.2 * len(speeds), 4.0), sharey=True,
                              squeeze=False)
-    weight = bands.a_weighting(ds["band_centre"].values) if a_weighted else 0.0
+    weight = xr.DataArray(bands.a_weighting(ds["band_centre"].values) if a_weighted
+                          else np.zeros(ds.sizes["band"]), dims="band",
+                          coords={"band": ds["band"].values})
     top = float((ds["swl"] + weight).sel(source="total").max()) \
         if model in ds["model"].values else 100.0
     for ax, v in zip(axes[0], speeds, strict=True):
         ax.set_title(f"{float(v):g} km/h", fontsize=9)
         _band_axis(ax, ds)
-        if float(v) not in have or model not in ds["model"].values:
-            _note(ax, f"{float(v):g} km/h / {model} not in this study")
+        if model not in ds["model"].values:
+            _note(ax, f"{model} not in this study")
             continue
         sel = ds.sel(speed_kmh=float(v), model=model)
         for source in sel["source"].values:

@@ -279,11 +279,19 @@ def _with_difference(table: pd.DataFrame, value: str, reference: str | None,
     return out
 
 
+#: sources of the total-noise datasets a comparison adds beside the wheel's own swl.nc
+TOTAL_SOURCES = ("rail", "sleeper", "total")
+
+
 def compare_swl(swls: Mapping[tuple[str, str], xr.Dataset],
-                reference: str | None = None) -> pd.DataFrame:
+                reference: str | None = None,
+                totals: Mapping[str, xr.Dataset] | None = None) -> pd.DataFrame:
     """Overall A-weighted sound power level ``lwa`` (dB(A) re 1 pW) per variant, wheel and the
     dims of ``lwa`` in each wheel's swl dataset (model, speed_kmh); with ``reference`` (a
-    variant) also ``difference_db``, the level minus the reference variant's."""
+    variant) also ``difference_db``, the level minus the reference variant's. With ``totals``
+    (variant -> total_swl.nc, :mod:`rollnoise.total`) a column ``source``: ``wheel`` for the
+    rows of the swl datasets, and the rail, sleeper and total rows of each variant's total
+    (its wheels that ``swls`` compares)."""
     frames = []
     for (variant, wheel), ds in swls.items():
         df = ds["lwa"].to_dataframe(name="lwa_db").reset_index()
@@ -291,8 +299,21 @@ def compare_swl(swls: Mapping[tuple[str, str], xr.Dataset],
         df.insert(0, "wheel", wheel)
         df.insert(0, "variant", variant)
         frames.append(df)
+    keys = ["wheel", "model", "speed_kmh"]
+    if totals is not None:
+        for df in frames:
+            df["source"] = "wheel"
+        compared = {(v, w) for v, w in swls}
+        for variant, ds in totals.items():
+            df = ds["lwa"].sel(source=list(TOTAL_SOURCES)).to_dataframe(
+                name="lwa_db").reset_index()
+            df.insert(0, "variant", variant)
+            df = df[[(v, w) in compared for v, w in zip(df["variant"], df["wheel"],
+                                                        strict=True)]]
+            frames.append(df[["variant", "wheel", "model", "speed_kmh", "source", "lwa_db"]])
+        keys.append("source")
     table = pd.concat(frames, ignore_index=True)
-    return _with_difference(table, "lwa_db", reference, ["wheel", "model", "speed_kmh"])
+    return _with_difference(table, "lwa_db", reference, keys)
 
 
 #: train speeds (km/h) of the band comparison of a study (paper Figs 9-10 use 80-350 km/h)

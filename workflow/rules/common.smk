@@ -59,6 +59,7 @@ def all_outputs():
     out += campbell_outputs()  # workflow/rules/campbell.smk
     out += mobility_outputs()  # workflow/rules/mobility.smk
     out += response_outputs()  # workflow/rules/response.smk
+    out += total_outputs()     # workflow/rules/total.smk
     out += [
         f"{RESULTS}/track.nc",
         f"{RESULTS}/contact_filter.nc",
@@ -126,6 +127,19 @@ def mobility_outputs():
 
 
 # Helpers of the track stage (rules in workflow/rules/track.smk)
+# Track keys only the total-noise stage reads (the sleepers' radiating face): left out of the
+# track and response slices, so that changing them reruns the totals only.
+TOTAL_ONLY_TRACK_KEYS = ("sleeper_radiation",)
+
+
+def track_slice(conf=None):
+    """{"track": the track section without TOTAL_ONLY_TRACK_KEYS} of ``conf`` (default: the
+    study's): the track of the track, table and response rules."""
+    conf = config if conf is None else conf
+    return {"track": {key: value for key, value in conf["track"].items()
+                      if key not in TOTAL_ONLY_TRACK_KEYS}}
+
+
 def roughness_files(wildcards):
     """CSV spectra named in config roughness (inputs, so editing one reruns the stage)."""
     r = config["roughness"]
@@ -189,3 +203,19 @@ def response_outputs():
     out += [f"{RESULTS}/figures/{name}.png" for name in SWL_FIGURES]
     return out
 
+
+
+# Helpers of the total-noise stage (rules in workflow/rules/total.smk)
+def total_slice(conf=None):
+    """The total_swl rule's config slice of ``conf`` (default: the study's): the whole track
+    (sleeper face; the rail waves that pick the rail efficiency's wavenumber ratio) and air."""
+    conf = config if conf is None else conf
+    return {"track": conf["track"],
+            "radiation": {key: conf["radiation"][key] for key in ("air_density", "sound_speed")
+                          if key in conf["radiation"]}}
+
+
+def total_outputs():
+    """Final outputs of the total-noise stage for all_outputs()."""
+    return [f"{RESULTS}/total_swl.nc", f"{RESULTS}/figures/total_lwa_difference_vs_speed.png"] \
+        + [f"{RESULTS}/figures/total_swl_spectra_{wheel}.png" for wheel in WHEELS]

@@ -72,13 +72,19 @@ STUDY_STAGES = {
                   "study.models", "damping", "wheelset_rigid_body"],
                  ["modes", "rigid_body", "contact_filter", "roughness"]),
     "swl": (["radiation", "frequency", "study.speeds_kmh"], ["response", "radiation"]),
+    "rail_radiation": (["rail_radiation"], []),
+    # the total of every wheel of the study: its swl and responses (per wheel, see
+    # variant_touches), the rail's radiation, the sleeper face and the track's waves, and air
+    "total_swl": (["track", "radiation.air_density", "radiation.sound_speed"],
+                  ["swl", "response", "rail_radiation"]),
 }
 STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
                "matrices": "{wheel}/matrices.nc", "modes": "{wheel}/modes.nc",
                "track": "track.nc", "rigid_body": "{wheel}/rigid_body.nc",
                "radiation": "{wheel}/radiation.nc", "roughness": "roughness.nc",
                "contact_filter": "contact_filter.nc", "response": "{wheel}/response/{speed}.nc",
-               "swl": "{wheel}/swl.nc"}
+               "swl": "{wheel}/swl.nc", "rail_radiation": "rail_radiation.nc",
+               "total_swl": "total_swl.nc"}
 
 
 def study_config(study, variant):
@@ -125,6 +131,10 @@ def variant_touches(study, variant, stage, wheel=None):
     changes = {variant: STUDIES[study].changes(variant)}
     if rollnoise_studies.touches(changes, keys, wheel):
         return True
+    if stage == "total_swl":          # one file over all wheels: any wheel's inputs count
+        return variant_touches(study, variant, "rail_radiation") or any(
+            variant_touches(study, variant, up, w) for up in ("swl", "response")
+            for w in variant_total_wheels(study, variant))
     for up in upstream:
         up_wheel = _upstream_wheel(study, variant, stage, up, wheel)
         if (up_wheel is not None or (stage, up) != ("response", "rigid_body")) \
@@ -201,6 +211,25 @@ def _variant_swl_radiation(w):
     table = variant_cfg(w, "radiation")["radiation"].get("table")
     return table or stage_path("radiation", w.study, w.variant,
                                radiation_wheel(w.wheel, study_config(w.study, w.variant)))
+
+
+def variant_total_wheels(study, variant):
+    """The wheels in the variant's total_swl.nc: those its comparison keeps."""
+    return [w for w in WHEELS if not borrowed_modal(study, variant, w)]
+
+
+def _variant_total_input(w):
+    """swl and response files of every wheel of the variant's total (stage_path: the main
+    study's where the variant changes nothing they depend on)."""
+    wheels = variant_total_wheels(w.study, w.variant)
+    return {"swl": [stage_path("swl", w.study, w.variant, wheel) for wheel in wheels],
+            "responses": [stage_path("response", w.study, w.variant, wheel, f"{float(v):g}")
+                          for wheel in wheels for v in _variant_speeds(w)]}
+
+
+def study_totals(study):
+    """[(variant, total_swl.nc)] of ``study``: every variant's total rolling noise."""
+    return [(v, stage_path("total_swl", study, v)) for v in STUDY_SPACES[study]["variant"]]
 
 
 def study_comparison(study):

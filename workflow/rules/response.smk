@@ -16,7 +16,7 @@ rule response:
         speed=r"[0-9]+(\.[0-9]+)?",
     params:
         config_slice=lambda w: {
-            **cfg("frequency", "track", "contact", "material"),
+            **cfg("frequency"), **track_slice(), **cfg("contact", "material"),
             "radiation": {"model": config["radiation"].get("model", "efficiency")},
             **mobility_slice(w.wheel)},
     cache: True
@@ -124,6 +124,7 @@ rule figure_contact_forces:
 rule results_report:
     input:
         swl=f"{RESULTS}/swl.nc",
+        total=f"{RESULTS}/total_swl.nc",
         code=code("soundpower", "results_report", "plots_swl"),
     output:
         f"{RESULTS}/results.md",

@@ -74,7 +74,8 @@ use rule track as study_track with:
     input:
         code=rules.track.input.code,
     params:
-        config_slice=lambda w: variant_cfg(w, "track", "contact", "material", "frequency"),
+        config_slice=lambda w: {**track_slice(study_config(w.study, w.variant)),
+                                **variant_cfg(w, "contact", "material", "frequency")},
     output:
         f"{RESULTS}/studies/{{study}}/{{variant}}/track.nc",
     log:
@@ -149,7 +150,9 @@ use rule response as study_response with:
         roughness=stage_input("roughness"),
         code=rules.response.input.code,
     params:
-        config_slice=lambda w: {**variant_cfg(w, "frequency", "track", "contact", "material"),
+        config_slice=lambda w: {**variant_cfg(w, "frequency"),
+                                **track_slice(study_config(w.study, w.variant)),
+                                **variant_cfg(w, "contact", "material"),
                                 "radiation": {"model": variant_cfg(w, "radiation")[
                                     "radiation"].get("model", "efficiency")},
                                 **mobility_slice(w.wheel, study_config(w.study, w.variant))},
@@ -176,12 +179,33 @@ use rule swl as study_swl with:
         f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/swl/{{wheel}}.tsv"
 
 
+_check_params("total_swl", {"wheels": None, "config_slice": ["track", "radiation"]})
+
+
+use rule total_swl as study_total_swl with:
+    input:
+        unpack(_variant_total_input),
+        rail_radiation=stage_input("rail_radiation"),
+        code=rules.total_swl.input.code,
+    params:
+        wheels=lambda w: variant_total_wheels(w.study, w.variant),
+        config_slice=lambda w: total_slice(study_config(w.study, w.variant)),
+    output:
+        f"{RESULTS}/studies/{{study}}/{{variant}}/total_swl.nc",
+    log:
+        "logs/studies/{study}/{variant}/total_swl.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/total_swl.tsv"
+
+
 rule study_table:
     input:
         datasets=lambda w: [f for _, _, f in study_comparison(w.study)],
+        totals=lambda w: [f for _, f in study_totals(w.study)],
         code=code("studies"),
     params:
         entries=lambda w: [[v, wh] for v, wh, _ in study_comparison(w.study)],
+        total_variants=lambda w: [v for v, _ in study_totals(w.study)],
         study=lambda w: {"name": w.study, "path": STUDIES[w.study].path,
                          "variants": STUDIES[w.study].variants,
                          "reference": STUDIES[w.study].reference},
@@ -196,6 +220,9 @@ rule study_table:
 
 
 use rule study_table as study_bands with:
+    input:
+        datasets=lambda w: [f for _, _, f in study_comparison(w.study)],
+        code=code("studies"),
     output:
         f"{RESULTS}/studies/{{study}}/bands.csv",
     log:

@@ -5,7 +5,7 @@ rule track:
     input:
         code=code("track", "contact", "bands", "config", "rail"),
     params:
-        config_slice=cfg("track", "contact", "material", "frequency"),
+        config_slice={**track_slice(), **cfg("contact", "material", "frequency")},
     output:
         f"{RESULTS}/track.nc",
     log:
@@ -55,7 +55,7 @@ rule table_track:
     input:
         code=code("track", "config"),
     params:
-        config_slice=cfg("track"),
+        config_slice=track_slice(),
     output:
         f"{RESULTS}/tables/table01_track_parameters.csv",
     log:

@@ -1,6 +1,7 @@
 """Rules study_table and study_bands: the sound power of every variant and wheel ->
-comparison.csv (overall levels versus speed) or bands.csv (band levels at three speeds), with
-the differences to the reference variant (rollnoise.studies)."""
+comparison.csv (overall levels versus speed, of the wheel and of the total rolling noise with
+rail and sleepers) or bands.csv (the wheel's band levels at three speeds), with the
+differences to the reference variant (rollnoise.studies)."""
 from pathlib import Path
 
 from rollnoise import datasets, studies
@@ -10,8 +11,13 @@ entries = [tuple(e) for e in sm.params.entries]
 data = [datasets.read(f) for f in sm.input.datasets]
 reference = sm.params.study["reference"]
 bands = Path(sm.output[0]).name == "bands.csv"
-compare = studies.compare_swl_bands if bands else studies.compare_swl
-table = compare(dict(zip(entries, data, strict=True)), reference)
+swls = dict(zip(entries, data, strict=True))
+if bands:
+    table = studies.compare_swl_bands(swls, reference)
+else:   # overall levels of the wheel and of the total rolling noise (rollnoise.total)
+    totals = {v: datasets.read(f) for v, f in zip(sm.params.total_variants, sm.input.totals,
+                                                  strict=True)}
+    table = studies.compare_swl(swls, reference, totals)
 table.to_csv(sm.output[0], index=False, float_format="%.8g")
 with open(sm.log[0], "w") as log:
     log.write(f"{sm.params.study['name']} ({sm.params.study['path']}): {len(entries)} entries, "
