@@ -91,6 +91,12 @@ def test_studies_recompute_only_what_variants_change(tiny_study):
                 ("radiation_model", "modal")}
     # the radiation model is not a BEM parameter: the modal variant reuses the main radiation.nc
     assert [j.wildcards["variant"] for j in by_rule["study_radiation"]] == ["thin"]
+    # every variant that reruns a response or a wheel's sound power gets its own totals; the
+    # rail's BEM is the main study's (no variant changes the rail profile)
+    assert {(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule["study_total_swl"]} \
+        == {("pad_stiffness", "soft"), ("pad_stiffness", "stiff"), ("web_thickness", "thin"),
+            ("radiation_model", "modal")}
+    assert all("results/rail_radiation.nc" in j.input for j in by_rule["study_total_swl"])
     snakemake(repo, "-c2", "studies", "--configfile", TINY)
     for name in ("pad_stiffness", "web_thickness", "radiation_model"):
         table = (repo / f"results/studies/{name}/comparison.csv").read_text().splitlines()
@@ -100,11 +106,24 @@ def test_studies_recompute_only_what_variants_change(tiny_study):
         assert (repo / f"results/studies/{name}/figures/comparison.png").stat().st_size > 0
     assert not (repo / "results/studies/web_thickness/base").exists()   # shares the main study
     import pandas as pd
+    import xarray as xr
     bands = pd.read_csv(repo / "results/studies/radiation_model/bands.csv")
     assert set(bands["variant"]) == {"efficiency", "modal"}
     assert set(bands["speed_kmh"]) == {100.0, 200.0}          # the tiny study's speeds
     reference = bands[bands["variant"] == "efficiency"]
     assert (reference["difference_db"] == 0).all()
+    # the comparison holds the wheel's and the total's LWA of every variant
+    pad = pd.read_csv(repo / "results/studies/pad_stiffness/comparison.csv")
+    assert set(pad["source"]) == {"wheel", "rail", "sleeper", "total"}
+    for variant in ("soft", "stiff"):
+        own = pad[(pad.variant == variant) & (pad.source == "total")]
+        total = xr.open_dataset(repo / f"results/studies/pad_stiffness/{variant}/total_swl.nc")
+        lwa = total["lwa"].sel(wheel="straight_web", source="total")
+        for row in own.itertuples():
+            assert abs(row.lwa_db - float(lwa.sel(model=row.model, speed_kmh=row.speed_kmh))) \
+                < 1e-5
+    stiff = pad[(pad.variant == "stiff") & (pad.source == "total")]
+    assert stiff["difference_db"].abs().min() > 0      # a pad change reaches the total
     modal = bands[bands["variant"] == "modal"]
     assert modal["difference_db"].abs().max() > 0            # exact radiation differs
     assert modal["difference_db"].notna().all()
@@ -118,8 +137,9 @@ def test_radiation_model_study_reuses_the_bem(tiny_study):
     shutil.rmtree(repo / "results/studies/radiation_model", ignore_errors=True)
     jobs = dry_run(repo, "results/studies/radiation_model/comparison.csv", "--configfile", TINY)
     rules = {j.rule for j in jobs}
-    # after the main study: the modal responses (with cross-spectra), their SWL and the table
-    assert rules <= {"study_response", "study_swl", "study_table"}, rules
+    # after the main study: the modal responses (with cross-spectra), their SWL, their totals
+    # and the table
+    assert rules <= {"study_response", "study_swl", "study_total_swl", "study_table"}, rules
     assert {j.wildcards["variant"] for j in jobs if j.rule == "study_response"} == {"modal"}
 
 
@@ -165,6 +185,30 @@ def test_compare_swl_keeps_model_and_speed():
     row = table[(table.variant == "stiff") & (table.model == "nonrotating")
                 & (table.speed_kmh == 200.0)]
     assert row["lwa_db"].item() == 97.0
+
+
+def test_compare_swl_adds_the_total_sources():
+    import numpy as np
+    import xarray as xr
+
+    lwa = xr.DataArray(np.array([[90.0, 95.0], [91.0, 96.0]]), dims=("model", "speed_kmh"),
+                       coords={"model": ["eulerian", "nonrotating"], "speed_kmh": [100., 200.]})
+    sources = ["wheel", "rail", "sleeper", "total"]
+    tot = xr.DataArray(np.stack([lwa + k for k in range(4)], axis=-1)[None],
+                       dims=("wheel", "model", "speed_kmh", "source"),
+                       coords={"wheel": ["w"], "model": lwa["model"],
+                               "speed_kmh": lwa["speed_kmh"], "source": sources})
+    table = studies.compare_swl({("soft", "w"): xr.Dataset({"lwa": lwa}),
+                                 ("stiff", "w"): xr.Dataset({"lwa": lwa + 1})}, "soft",
+                                {"soft": xr.Dataset({"lwa": tot}),
+                                 "stiff": xr.Dataset({"lwa": tot + 2})})
+    assert list(table.columns) == ["variant", "wheel", "source", "model", "speed_kmh",
+                                   "lwa_db", "difference_db"]
+    assert set(table["source"]) == set(sources)
+    stiff = table[table.variant == "stiff"].set_index(["source", "model", "speed_kmh"])
+    assert stiff.loc[("wheel", "nonrotating", 200.0), "difference_db"] == 1.0
+    assert stiff.loc[("total", "nonrotating", 200.0), "lwa_db"] == 96.0 + 3 + 2
+    assert stiff.loc[("total", "nonrotating", 200.0), "difference_db"] == 2.0
 
 
 @pytest.mark.workflow

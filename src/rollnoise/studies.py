@@ -313,6 +313,8 @@ def compare_swl(swls: Mapping[tuple[str, str], xr.Dataset],
             frames.append(df[["variant", "wheel", "model", "speed_kmh", "source", "lwa_db"]])
         keys.append("source")
     table = pd.concat(frames, ignore_index=True)
+    if totals is not None:
+        table = table[["variant", "wheel", "source", "model", "speed_kmh", "lwa_db"]]
     return _with_difference(table, "lwa_db", reference, keys)
 
 
