@@ -135,3 +135,14 @@ radiation:
   elements_per_wavelength: 6
   efficiencies_from:            # eq. (36) efficiencies of another wheel (paper 5.2: the wheel's
     wheelset: straight_web      # efficiencies are used for the full wheelset); {} = own BEM
+
+# Rail radiation efficiency: 2.5-D boundary-element model of the rail section (rule
+# rail_radiation, docs/bem.md), tabulated over beta = k_x/k for the total-noise stage.
+rail_radiation:
+  profile: config/rails/60E1.csv  # 60E1-like section (EN 13674-1 principal dimensions)
+  radiating_tags: [head, web, foot, foot_underside]  # the rigid section moves as a whole
+  elements_per_wavelength: 6
+  max_element_length: 0.01      # m
+  wavenumber_ratios: [0.0, 0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 0.99, 1.01, 1.2, 1.5, 2.0]
+  ground_distance: null         # m below the rail foot; null: free field
+  comparison_ground_distance: 0.05  # m, ground plane of the comparison curves (figure)

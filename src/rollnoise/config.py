@@ -104,8 +104,9 @@ def config_files(config: Mapping) -> list[tuple[list, str, str]]:
 
     These are the files the rules read as inputs: wheel profiles under ``wheels_dir``, the
     tables of the listed ``studies`` under ``studies_dir``, the roughness spectra (the main one
-    with ``roughness.spectrum: file``), the contact filter table and the radiation efficiency
-    table. Paths are relative to the working directory of the workflow.
+    with ``roughness.spectrum: file``), the contact filter table, the radiation efficiency
+    table and the rail profile of ``rail_radiation``. Paths are relative to the working
+    directory of the workflow.
     """
     out = []
     wheels_dir = Path(config.get("wheels_dir", "config/wheels"))
@@ -131,6 +132,9 @@ def config_files(config: Mapping) -> list[tuple[list, str, str]]:
     if table:
         out.append((["radiation", "table"], table,
                     "radiation efficiency CSV (n,frequency_hz,sigma_radial,sigma_axial)"))
+    if "rail_radiation" in config:
+        profile = (config["rail_radiation"] or {}).get("profile", "config/rails/60E1.csv")
+        out.append((["rail_radiation", "profile"], profile, "rail profile CSV (y_m,z_m,tag)"))
     return out
 
 

@@ -120,3 +120,42 @@ def plot_roughness(ds: xr.Dataset, filter_ds: xr.Dataset | None = None) -> plt.F
     ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def plot_rail_radiation_efficiency(ds: xr.Dataset, ratios=(0.5, 0.8, 0.95)) -> plt.Figure:
+    """Rail radiation efficiency (``rail_radiation.nc``), vertical and lateral: free field and
+    over the rigid ground plane at β = k_x/k = 0 (the 2-D result) and at a few ``ratios`` of
+    the table (nearest tabulated values); an inset shows the section and the ground plane."""
+    f = ds["frequency"].values
+    table = ds["wavenumber_ratio"].values
+    chosen = sorted({float(table[np.argmin(np.abs(table - r))]) for r in (0.0, *ratios)})
+    gap = ds.attrs.get("ground_plane_distance_m", float("nan"))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
+    for ax, direction in zip(axes, ds["direction"].values, strict=True):
+        for i, beta in enumerate(chosen):
+            colour = "k" if beta == 0.0 else f"C{i}"
+            label = "2-D (β = 0)" if beta == 0.0 else f"β = {beta:g}"
+            for name, style, where in (("radiation_efficiency_free_field", "-", "free field"),
+                                       ("radiation_efficiency_ground_plane", "--",
+                                        f"ground {gap * 1e3:g} mm")):
+                y = ds[name].sel(direction=direction, wavenumber_ratio=beta).values
+                ax.loglog(f, np.where(y > 0, y, np.nan), style, color=colour,
+                          lw=1.8 if beta == 0.0 else 1.1, label=f"{label}, {where}")
+        width = float(ds["radiating_width"].sel(direction=direction))
+        ax.set_title(f"{direction} motion (b = {width:.3f} m)")
+        ax.set_xlabel("frequency (Hz)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("radiation efficiency σ")
+    axes[0].set_ylim(1e-5, 10)
+    axes[1].legend(fontsize=7, loc="lower right", ncol=2)
+    inset = axes[0].inset_axes([0.62, 0.08, 0.34, 0.42])
+    y, z = ds["profile_y"].values, ds["profile_z"].values
+    inset.fill(np.append(y, y[0]) * 1e3, np.append(z, z[0]) * 1e3, color="0.6", ec="k", lw=0.8)
+    inset.axhline(-gap * 1e3, color="C3", lw=1.0, ls="--")
+    inset.set_aspect("equal")
+    inset.tick_params(labelsize=6)
+    inset.set_title("section (mm), ground", fontsize=7)
+    fig.suptitle(f"Rail radiation efficiency, 2.5-D BEM ({ds.attrs.get('profile_source', '')}, "
+                 f"{ds.attrs.get('element_count', '?')} elements at the highest band)")
+    fig.tight_layout()
+    return fig

@@ -5,6 +5,7 @@ import os
 from rollnoise import config as rollnoise_config
 from rollnoise.codedeps import module_closure
 from rollnoise.config import check_config
+from rollnoise.rail_radiation import check_rail_radiation
 from rollnoise.stage_checks import check_track_stage_config
 
 SRC = "src/rollnoise"
@@ -14,6 +15,7 @@ RESULTS = config.get("results_dir", "results")
 CONFIG_SOURCE = str(CONFIG_SOURCES)  # CONFIG_SOURCES (Snakefile): the merged config files
 check_config(config, source=CONFIG_SOURCES)
 check_track_stage_config(config, source=CONFIG_SOURCE)
+check_rail_radiation(config, source=CONFIG_SOURCES.where(["rail_radiation"]))
 
 
 wildcard_constraints:
@@ -68,6 +70,8 @@ def all_outputs():
         f"{RESULTS}/figures/track_decay_rate.png",
         f"{RESULTS}/figures/contact_filter.png",
         f"{RESULTS}/figures/roughness.png",
+        f"{RESULTS}/rail_radiation.nc",
+        f"{RESULTS}/figures/rail_radiation_efficiency.png",
     ]
     return out
 
@@ -152,6 +156,24 @@ def radiation_slice(conf=None):
     conf = config if conf is None else conf
     return {section: {key: conf[section][key] for key in keys if key in conf[section]}
             for section, keys in RADIATION_KEYS.items()}
+
+
+# Helpers of the rail radiation stage (rules in workflow/rules/rail_radiation.smk).
+# The config values the rail BEM reads: its own section, the air and the analysis range (the
+# band centres). Not the track: the efficiencies are tabulated over k_x/k, so a track change
+# never reruns the BEM.
+def rail_radiation_slice(conf=None):
+    """The rail_radiation rule's config slice of ``conf`` (default: the study's config)."""
+    conf = config if conf is None else conf
+    rad = conf.get("radiation", {})
+    return {"rail_radiation": conf.get("rail_radiation", {}),
+            "radiation": {k: rad[k] for k in ("air_density", "sound_speed") if k in rad},
+            "frequency": {k: conf["frequency"][k] for k in ("min_hz", "max_hz")}}
+
+
+def rail_profile_file(wildcards):
+    """The rail profile CSV (an input: editing it reruns the rail BEM)."""
+    return config.get("rail_radiation", {}).get("profile", "config/rails/60E1.csv")
 
 
 # Helpers of the response stage (rules in workflow/rules/response.smk)

@@ -231,3 +231,22 @@ properties:
       sound_speed: {$ref: "#/$defs/positive", default: 343.0, description: "c0 (m/s)"}
       elements_per_wavelength: {type: number, minimum: 2, default: 6, description: "BEM boundary elements per acoustic wavelength at each frequency (mesh edges are the coarsest)"}
       efficiencies_from: {type: object, additionalProperties: {type: string}, default: {}, description: "wheel -> wheel whose radiation.nc (sigma_r,n, sigma_z,n) eq. (36) uses for it; the paper uses the single wheel's efficiencies for the full wheelset (section 5.2)"}
+  rail_radiation:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: rail radiation efficiency from a 2.5-D boundary-element model of the rail section (rule rail_radiation)
+    properties:
+      profile: {type: string, default: config/rails/60E1.csv, description: "CSV of the rail section: one row per vertex y_m,z_m,tag (m; y lateral, z upward), the tag naming the edge to the next vertex"}
+      radiating_tags: {type: array, minItems: 1, uniqueItems: true, items: {type: string}, default: [head, web, foot, foot_underside], description: "profile tags whose surface moves with the rail section; other edges are held still (v_n = 0)"}
+      elements_per_wavelength: {type: number, minimum: 2, default: 6, description: "boundary elements per acoustic wavelength at each frequency (1)"}
+      max_element_length: {$ref: "#/$defs/positive", default: 0.01, description: "longest boundary element (m), the geometric resolution at low frequency"}
+      wavenumber_ratios:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+        default: [0.0, 0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 0.99, 1.01, 1.2, 1.5, 2.0]
+        description: "table of beta = k_x/k (structural over acoustic wavenumber) at which sigma is computed; 0 is always added; values above 1 radiate nothing"
+      ground_distance: {type: ["number", "null"], exclusiveMinimum: 0, default: null, description: "rigid ground plane this far below the rail foot (m) for radiation_efficiency; null: free field"}
+      comparison_ground_distance: {$ref: "#/$defs/positive", default: 0.05, description: "ground plane distance below the rail foot (m) of the comparison curves when ground_distance is null"}

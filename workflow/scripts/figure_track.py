@@ -1,5 +1,5 @@
-"""Rules figure_track_mobility, figure_track_decay, figure_contact_filter, figure_roughness
-(rollnoise.plots_track)."""
+"""Rules figure_track_mobility, figure_track_decay, figure_contact_filter, figure_roughness,
+figure_rail_radiation (rollnoise.plots_track)."""
 
 from rollnoise import datasets, plots_track
 
@@ -8,6 +8,8 @@ if sm.rule == "figure_track_mobility":
     fig = plots_track.plot_track_mobility(datasets.read(sm.input.track))
 elif sm.rule == "figure_track_decay":
     fig = plots_track.plot_decay_rate(datasets.read(sm.input.track))
+elif sm.rule == "figure_rail_radiation":
+    fig = plots_track.plot_rail_radiation_efficiency(datasets.read(sm.input.rail_radiation))
 elif sm.rule == "figure_contact_filter":
     fig = plots_track.plot_contact_filter(datasets.read(sm.input.contact_filter))
 else:
