@@ -58,7 +58,7 @@ def _rail_radiation(wavenumber_ratio=False):
     sigma = np.stack([np.clip((f / 800.0) ** 2, 0, 1.1), np.clip((f / 1200.0) ** 2, 0, 1.1)])
     coords = {"direction": ["vertical", "lateral"], "frequency": f}
     if wavenumber_ratio:
-        beta = np.linspace(0.0, 3.0, 7)
+        beta = np.array([0.0, 0.2, 0.4, 0.6, 0.8, 0.9, 0.95, 1.01, 1.5, 3.0])
         coords["wavenumber_ratio"] = beta
         data = sigma[:, :, None] * (1.0 + beta)[None, None, :]
         eff = (("direction", "frequency", "wavenumber_ratio"), data)
@@ -169,15 +169,19 @@ def test_total_swl_every_variable_has_units_and_long_name():
 
 
 def test_total_swl_rail_efficiency_at_the_least_decaying_waves_ratio():
-    """σ(β) = σ0 (1 + β) in the synthetic dataset: the stage must read it at the β of the
-    track's least-decaying wave (clipped to the dataset's range 0..3)."""
+    """σ(β) = σ0 (1 + β) in the synthetic dataset (linear, so linear interpolation is exact):
+    the stage must read it at the β of the track's least-decaying wave, held above the largest
+    tabulated β < 1 (0.95) and 0 for a subsonic wave (β ≥ 1)."""
     ds, _, _ = _total(rail_radiation=_rail_radiation(wavenumber_ratio=True))
     centres = _bands()["centre"]
     plain = _rail_radiation()["radiation_efficiency"].values
     for i, d in enumerate(("vertical", "lateral")):
-        beta = np.clip(total.least_decaying_wavenumber_ratio(centres, TRACK, d, 343.0), 0, 3)
-        np.testing.assert_allclose(ds["rail_radiation_efficiency"].sel(direction=d),
-                                   plain[i] * (1 + beta), rtol=1e-12)
+        beta = total.least_decaying_wavenumber_ratio(centres, TRACK, d, 343.0)
+        expect = np.where(beta < 1, plain[i] * (1 + np.minimum(beta, 0.95)), 0.0)
+        assert (beta < 1).any() and (beta >= 1).any()     # both cases are exercised
+        np.testing.assert_allclose(ds["rail_radiation_efficiency"].sel(direction=d), expect,
+                                   rtol=1e-12)
+        np.testing.assert_allclose(ds["rail_wavenumber_ratio"].sel(direction=d), beta)
 
 
 def test_total_swl_wavenumber_ratio_is_the_least_decaying_wave():

@@ -56,8 +56,8 @@ def plot_total_spectra(total: xr.Dataset, wheel: str, model: str = "eulerian",
             ax.plot(ds["band"], sel["swl"].sel(source=source) + weight, style, color=colour,
                     marker="o" if source != "total" else None, ms=2.5,
                     label=f"{source} ({float(sel['lwa'].sel(source=source)):.1f} dB(A))")
-        ax.set_ylim(top - 60.0, top + 5.0)
-        _legend(ax, loc="lower center")
+        ax.set_ylim(top - 75.0, top + 5.0)      # room for the legend below the spectra
+        _legend(ax, loc="lower center", ncol=2)
     axes[0, 0].set_ylabel("band SWL (dB(A) re 1e-12 W)" if a_weighted
                           else "band SWL (dB re 1e-12 W)")
     fig.suptitle(f"Rolling noise per source: {wheel}, {MODEL_LABELS.get(model, model)} "

@@ -114,10 +114,13 @@ def rail_radiation_efficiency(rail_radiation: xr.Dataset, band_centre,
                               track_params: Mapping | None, c0: float) -> xr.DataArray:
     """σ_d at the band centres (direction, band) from a ``rail_radiation.nc``: exact centres or
     linear in log f (:func:`rollnoise.soundpower.at_band_centres`); with a
-    ``wavenumber_ratio`` dimension, interpolated linearly in β at
-    :func:`least_decaying_wavenumber_ratio` per direction and band (β held at the ends of the
-    dataset's range, where the interpolation would extrapolate)."""
+    ``wavenumber_ratio`` dimension, at β = :func:`least_decaying_wavenumber_ratio` per
+    direction and band by :func:`rollnoise.rail_radiation.interpolate_efficiency` (linear in β
+    below 1, held above the largest tabulated β < 1, 0 for a subsonic wave, β ≥ 1)."""
+    from rollnoise.rail_radiation import interpolate_efficiency
+
     sigma = rail_radiation["radiation_efficiency"]
+    sigma = sigma.drop_vars([c for c in sigma.coords if c not in sigma.dims])
     centres = np.asarray(band_centre, dtype=float)
     banded = soundpower.at_band_centres(sigma, centres)
     if "wavenumber_ratio" not in banded.dims:
@@ -125,15 +128,20 @@ def rail_radiation_efficiency(rail_radiation: xr.Dataset, band_centre,
     if track_params is None:
         raise ValueError("rail_radiation.nc has a wavenumber_ratio dimension: the track "
                          "parameters are needed to find the rail wave's β")
-    grid = banded["wavenumber_ratio"].values
-    rows = []
-    for d in banded["direction"].values:
-        beta = np.clip(least_decaying_wavenumber_ratio(centres, track_params, str(d), c0),
-                       grid.min(), grid.max())
-        rows.append(banded.sel(direction=d).interp(
-            wavenumber_ratio=xr.DataArray(beta, dims="band")).drop_vars("wavenumber_ratio"))
-    return xr.concat(rows, dim="direction").assign_coords(
-        direction=banded["direction"].values).transpose("direction", "band")
+    banded = banded.transpose("direction", "band", "wavenumber_ratio")
+    beta = np.stack([least_decaying_wavenumber_ratio(centres, track_params, str(d), c0)
+                     for d in banded["direction"].values])
+    values = interpolate_efficiency(banded.values, banded["wavenumber_ratio"].values, beta)
+    return xr.DataArray(values, dims=("direction", "band"),
+                        coords={"direction": banded["direction"].values,
+                                "band": banded["band"].values})
+
+
+def rail_wavenumber_ratio(band_centre, track_params: Mapping, c0: float) -> xr.DataArray:
+    """β of :func:`least_decaying_wavenumber_ratio` (direction, band) at the band centres."""
+    centres = np.asarray(band_centre, dtype=float)
+    return xr.DataArray(np.stack([least_decaying_wavenumber_ratio(centres, track_params, d, c0)
+                                  for d in DIRECTIONS]), dims=("direction", "band"))
 
 
 def wheel_band_power(swl: xr.Dataset) -> xr.DataArray:
@@ -218,7 +226,8 @@ def total_swl_dataset(swls: Mapping[str, xr.Dataset],
 
     ``swls``: each wheel's ``swl.nc``; ``responses``: each wheel's response datasets;
     ``rail_radiation``: ``radiation_efficiency`` (direction, frequency[, wavenumber_ratio]) and
-    ``radiating_width`` (direction); ``track_params``: config ``track`` (with
+    ``radiating_width`` (direction), as written by rule rail_radiation; ``track_params``:
+    config ``track`` (with
     ``sleeper_radiation``); ``radiation_params``: ``air_density``, ``sound_speed``."""
     check_sleeper_radiation(track_params)
     rho0 = float(radiation_params.get("air_density", 1.2))
@@ -278,6 +287,11 @@ def total_swl_dataset(swls: Mapping[str, xr.Dataset],
     ds["rail_radiation_efficiency"] = (("direction", "band"), rail_sigma.values, {
         "units": "1", "long_name": "rail radiation efficiency at the band centres (at the "
         "least-decaying wave's wavenumber ratio where rail_radiation.nc resolves it)"})
+    if "wavenumber_ratio" in rail_radiation["radiation_efficiency"].dims:
+        ds["rail_wavenumber_ratio"] = (("direction", "band"), rail_wavenumber_ratio(
+            centres, track_params, c0).values, {
+            "units": "1", "long_name": "beta = Re k_x/k of the least-decaying rail wave, at "
+            "which rail_radiation_efficiency is read"})
     ds["rail_radiating_width"] = (("direction",), rail_width.values, {
         "units": "m", "long_name": "rail radiating width b per direction"})
     ds["sleeper_radiation_efficiency"] = (("band",), np.asarray(sleeper_sigma), {

@@ -72,7 +72,8 @@ STUDY_STAGES = {
                   "study.models", "damping", "wheelset_rigid_body"],
                  ["modes", "rigid_body", "contact_filter", "roughness"]),
     "swl": (["radiation", "frequency", "study.speeds_kmh"], ["response", "radiation"]),
-    "rail_radiation": (["rail_radiation"], []),
+    "rail_radiation": (["rail_radiation", "radiation.air_density", "radiation.sound_speed",
+                        "frequency.min_hz", "frequency.max_hz"], []),
     # the total of every wheel of the study: its swl and responses (per wheel, see
     # variant_touches), the rail's radiation, the sleeper face and the track's waves, and air
     "total_swl": (["track", "radiation.air_density", "radiation.sound_speed"],

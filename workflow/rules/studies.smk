@@ -179,6 +179,22 @@ use rule swl as study_swl with:
         f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/swl/{{wheel}}.tsv"
 
 
+_check_params("rail_radiation", {"config_slice": ["rail_radiation", "radiation", "frequency"]})
+
+
+use rule rail_radiation as study_rail_radiation with:
+    input:
+        profile=lambda w: study_config(w.study, w.variant).get("rail_radiation", {}).get(
+            "profile", "config/rails/60E1.csv"),
+        code=rules.rail_radiation.input.code,
+    params:
+        config_slice=lambda w: rail_radiation_slice(study_config(w.study, w.variant)),
+    output:
+        f"{RESULTS}/studies/{{study}}/{{variant}}/rail_radiation.nc",
+    log:
+        "logs/studies/{study}/{variant}/rail_radiation.log",
+
+
 _check_params("total_swl", {"wheels": None, "config_slice": ["track", "radiation"]})
 
 
