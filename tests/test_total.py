@@ -151,6 +151,9 @@ def test_total_swl_wheel_source_equals_the_wheel_swl_bit_for_bit(tmp_path):
     ds = total.total_swl_dataset({"w": swl}, {"w": responses}, _rail_radiation(),
                                  TRACK_PARAMS, RADIATION)
     wheel = ds.sel(wheel="w", source="wheel")
+    np.testing.assert_array_equal(
+        wheel["sound_power"].transpose("model", "speed_kmh", "band").values,
+        swl["sound_power_band"].transpose("model", "speed_kmh", "band").values)
     np.testing.assert_array_equal(wheel["lwa"].transpose("model", "speed_kmh").values,
                                   swl["lwa"].transpose("model", "speed_kmh").values)
     np.testing.assert_array_equal(wheel["swl"].transpose("model", "speed_kmh", "band").values,
@@ -269,9 +272,11 @@ def test_total_swl_tiny_study_produces_the_dataset_figures_and_report(tiny_study
     ds = datasets.read(repo / "results/total_swl.nc")
     swl = datasets.read(repo / "results/straight_web/swl.nc")
     assert list(ds["source"].values) == list(total.SOURCES)
-    np.testing.assert_array_equal(
-        ds["lwa"].sel(wheel="straight_web", source="wheel").transpose("model", "speed_kmh"),
-        swl["lwa"].transpose("model", "speed_kmh"))
+    wheel = ds.sel(wheel="straight_web", source="wheel")
+    np.testing.assert_array_equal(wheel["lwa"].transpose("model", "speed_kmh"),
+                                  swl["lwa"].transpose("model", "speed_kmh"))
+    np.testing.assert_array_equal(wheel["swl"].transpose("model", "speed_kmh", "band"),
+                                  swl["swl_band"].transpose("model", "speed_kmh", "band"))
     for name in ("total_swl_spectra_straight_web", "total_lwa_difference_vs_speed"):
         assert (repo / f"results/figures/{name}.png").stat().st_size > 10_000, name
     text = (repo / "results/results.md").read_text()

@@ -136,6 +136,9 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
     power = xr.concat(powers, dim=xr.DataArray(speeds, dims="speed_kmh", name="speed_kmh"))
     power = power.transpose("model", "speed_kmh", "band", "n", "component")
     band_power = power.sum(("n", "component"))
+    # C order, as it is read back from swl.nc: LWA summed from the stored band powers (the
+    # total-noise stage's wheel source) is then the same bit for bit
+    band_power = band_power.copy(data=np.ascontiguousarray(band_power.values))
     include = overall_bands(first)
     lwa = a_weighted_overall(band_power, centres, include)
     ds = xr.Dataset(coords={
@@ -151,6 +154,8 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
         f"({'eq. 36' if model_kind == 'efficiency' else 'modal radiation resistance'})"})
     ds["swl"] = (power.dims, level_db(power.values), {
         "units": "dB re 1e-12 W", "long_name": "sound power level per band, n and component"})
+    ds["sound_power_band"] = (band_power.dims, band_power.values, {
+        "units": "W", "long_name": "sound power per band (all n, components)"})
     ds["swl_band"] = (band_power.dims, level_db(band_power.values), {
         "units": "dB re 1e-12 W", "long_name": "sound power level per band (all n, components)"})
     ds["lwa"] = (lwa.dims, lwa.values, {

@@ -145,10 +145,12 @@ def rail_wavenumber_ratio(band_centre, track_params: Mapping, c0: float) -> xr.D
 
 
 def wheel_band_power(swl: xr.Dataset) -> xr.DataArray:
-    """The wheel's band sound power (model, speed_kmh, band), W: ``sound_power`` of a
-    ``swl.nc`` summed over n and component exactly as :func:`rollnoise.soundpower.swl_dataset`
-    sums it for ``swl_band`` and ``lwa``."""
-    return swl["sound_power"].sum(("n", "component"))
+    """The wheel's band sound power (model, speed_kmh, band), W: ``sound_power_band`` of a
+    ``swl.nc``, the array its ``swl_band`` and ``lwa`` are computed from
+    (:func:`rollnoise.soundpower.swl_dataset`)."""
+    if "sound_power_band" not in swl:
+        raise ValueError("swl.nc has no sound_power_band; rerun the sound-power stage")
+    return swl["sound_power_band"].transpose("model", "speed_kmh", "band")
 
 
 def _track_velocities(responses: Sequence[xr.Dataset], swl: xr.Dataset, wheel: str):
