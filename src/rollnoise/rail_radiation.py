@@ -321,14 +321,43 @@ class PairRule:
     def integrate(self, kernel):
         """∫ K N_a ds (M, E, 3) for every kernel of ``kernel(R, D)`` (a tuple of arrays), regular
         pairs with their special ones replaced."""
-        regular = kernel(self.R, self.D)
-        special = kernel(self.Rs, self.Ds)
         out = []
-        for reg, spec in zip(regular, special, strict=True):
-            full = np.matmul(reg.transpose(1, 0, 2), self.W).transpose(1, 0, 2)
+        for reg, spec in zip(kernel(self.R, self.D), kernel(self.Rs, self.Ds), strict=True):
+            full = np.einsum("meq,eqa->mea", reg, self.W)
             full[self.im, self.ie] = np.einsum("ps,psa->pa", spec, self.Ws)
             out.append(full)
         return out
+
+    def operators(self, kernel, elements, n_nodes, q):
+        """The double-layer matrix ∫ H P ds onto the nodal pressure (M, node) and the
+        single-layer product ∫ G q ds (M, c) for ``kernel(R, D)`` = (G, H), without forming
+        the (M, E, 3) element integrals: the regular rule is one matrix product with the
+        weights scattered onto the nodes (regular values of special pairs zeroed), the special
+        pairs are added by index."""
+        reg_g, reg_h = kernel(self.R, self.D)
+        spec_g, spec_h = kernel(self.Rs, self.Ds)
+        reg_g[self.im, self.ie] = 0.0
+        reg_h[self.im, self.ie] = 0.0
+        m = reg_g.shape[0]
+        wn = self._node_weights(elements, n_nodes)                   # (E·Q, node)
+        H = (reg_h.reshape(m, -1).real @ wn) + 1j * (reg_h.reshape(m, -1).imag @ wn)
+        np.add.at(H, (self.im[:, None], elements[self.ie]),
+                  np.einsum("ps,psa->pa", spec_h, self.Ws))
+        qw = np.einsum("eqa,eac->eqc", self.W, q).reshape(-1, q.shape[-1])
+        Gq = reg_g.reshape(m, -1) @ qw
+        np.add.at(Gq, self.im, np.einsum("ps,psa,pac->pc", spec_g, self.Ws, q[self.ie]))
+        return H, Gq
+
+    def _node_weights(self, elements, n_nodes):
+        cached = getattr(self, "_wn", None)
+        if cached is None:
+            e, nq, _ = self.W.shape
+            wn = np.zeros((e, nq, n_nodes))
+            for a in range(3):
+                np.add.at(wn, (np.arange(e)[:, None], np.arange(nq)[None], elements[:, a, None]),
+                          self.W[..., a])
+            cached = self._wn = wn.reshape(e * nq, n_nodes)
+        return cached
 
 
 def pair_rule(section: Section, rows, *, mirror_z: float | None = None, n_gauss: int = 4,
@@ -509,30 +538,34 @@ def far_field_power(points: BoundaryPoints, pressure_e, q, k: float, kx: float, 
 @dataclass
 class Problem:
     """A section with its frequency-independent quadrature: rows (nodes, then CHIEF points),
-    direct and (with a ground plane z = ``ground_z``) image pair rules, free terms."""
+    the direct pair rule, one image pair rule per ground plane of ``grounds`` (z of the plane,
+    None: free field, no image), free terms. The direct kernels are shared by all grounds."""
 
     section: Section
     rows: np.ndarray
     direct: PairRule
-    image: PairRule | None
+    images: tuple
     c: np.ndarray
     inc: np.ndarray
     points: BoundaryPoints
-    ground_z: float | None
+    grounds: tuple
 
     @property
     def n_chief(self) -> int:
         return len(self.rows) - self.section.n_nodes
 
 
-def build_problem(section: Section, *, ground_z: float | None = None, chief=0,
-                  seed: int = 0) -> Problem:
+def build_problem(section: Section, *, ground_z=None, chief=0, seed: int = 0) -> Problem:
     """Rows and quadrature for ``section``; ``chief`` CHIEF points (a count, or an array of
     points (P, 2)); a candidate whose static free term |C| exceeds 1e-4 is not inside the body
-    and is dropped. ``ground_z``: a rigid plane z = ground_z below the section (or None)."""
-    if ground_z is not None and ground_z >= section.z.min():
-        raise ValueError(f"build_problem: the ground plane z = {ground_z} must lie below the "
-                         f"section (lowest point z = {section.z.min()})")
+    and is dropped. ``ground_z``: a rigid plane z = ground_z below the section, None for the
+    free field, or a sequence of such values (solved together, sharing the direct kernels). The
+    CHIEF rows serve the half-space too: the image of an interior point lies below the plane."""
+    grounds = tuple(ground_z) if isinstance(ground_z, list | tuple) else (ground_z,)
+    for z in grounds:
+        if z is not None and z >= section.z.min():
+            raise ValueError(f"build_problem: the ground plane z = {z} must lie below the "
+                             f"section (lowest point z = {section.z.min()})")
     nodes = np.stack([section.y, section.z], -1)
     extra = chief if np.ndim(chief) == 2 else (
         chief_points(section, int(chief), seed=seed) if chief else np.empty((0, 2)))
@@ -550,53 +583,68 @@ def build_problem(section: Section, *, ground_z: float | None = None, chief=0,
         raise ValueError("build_problem: free term outside [0, 1]: the outline is not a "
                          "closed counter-clockwise curve")
     c[section.n_nodes:] = 0.0
-    image = pair_rule(section, rows, mirror_z=ground_z) if ground_z is not None else None
-    return Problem(section, rows, direct, image, c, incidence(section),
-                   boundary_points(section), ground_z)
+    images = tuple(None if z is None else pair_rule(section, rows, mirror_z=z) for z in grounds)
+    return Problem(section, rows, direct, images, c, incidence(section),
+                   boundary_points(section), grounds)
 
 
-def solve(problem: Problem, k: float, kx: float, velocity, *, rho0: float = AIR_DENSITY,
-          c0: float = SOUND_SPEED):
-    """Boundary pressure for element-wise normal velocities ``velocity`` (E, 3, c) at
-    wavenumbers k, k_x: the rows C P − ∮ ∂G/∂n P ds = −∮ G q ds, q = −ikρ0c0 v_n, solved in
-    the least-squares sense (QR) when CHIEF rows are present. Returns the nodal pressure
-    (node, c), its element-wise values (E, 3, c) and q (E, 3, c)."""
+def system(problem: Problem, k: float, kx: float, velocity, *, rho0: float = AIR_DENSITY,
+           c0: float = SOUND_SPEED) -> list:
+    """The collocation system A P = b per ground of the problem at wavenumbers k, k_x: the rows
+    C P − ∮ ∂G/∂n P ds = −∮ G q ds, q = −ikρ0c0 v_n, for element-wise normal velocities
+    ``velocity`` (E, 3, c). Returns [(A (rows, node), b (rows, c))], and q (E, 3, c)."""
     def kernels(R, D):
         g, dg = green_2d(R, k, kx)
         return g, dg * (D / R)
 
-    G, H = problem.direct.integrate(kernels)
-    if problem.image is not None:
-        Gi, Hi = problem.image.integrate(kernels)
-        G += Gi
-        H += Hi
-    m = len(problem.rows)
     s = problem.section
-    A = -H.reshape(m, -1) @ problem.inc
-    A[np.arange(s.n_nodes), np.arange(s.n_nodes)] += problem.c[:s.n_nodes]
     q = -1j * k * rho0 * c0 * np.asarray(velocity, complex)
-    rhs = -G.reshape(m, -1) @ q.reshape(s.n_elements * 3, -1)
-    if m > s.n_nodes:
-        # least squares by a Householder QR of A (full column rank with CHIEF rows)
-        Q, Rq = scipy.linalg.qr(A, mode="economic", check_finite=False)
-        p = scipy.linalg.solve_triangular(Rq, Q.conj().T @ rhs, check_finite=False)
-    else:
-        p = scipy.linalg.solve(A, rhs, check_finite=False)
-    return p, p[s.elements], q
+    H0, Gq0 = problem.direct.operators(kernels, s.elements, s.n_nodes, q)
+    out = []
+    for image in problem.images:
+        H, Gq = (H0, Gq0) if image is None else (
+            a + b for a, b in zip((H0, Gq0), image.operators(kernels, s.elements, s.n_nodes, q),
+                                  strict=True))
+        A = -H
+        A[np.arange(s.n_nodes), np.arange(s.n_nodes)] += problem.c[:s.n_nodes]
+        out.append((A, -Gq))
+    return out, q
+
+
+def solve(problem: Problem, k: float, kx: float, velocity, *, rho0: float = AIR_DENSITY,
+          c0: float = SOUND_SPEED) -> list:
+    """Boundary pressure of :func:`system`, in the least-squares sense (Householder QR) when
+    CHIEF rows are present. Returns per ground of the problem (nodal pressure (node, c),
+    element-wise pressure (E, 3, c), q (E, 3, c))."""
+    systems, q = system(problem, k, kx, velocity, rho0=rho0, c0=c0)
+    s = problem.section
+    out = []
+    for A, rhs in systems:
+        if A.shape[0] > s.n_nodes:
+            Q, Rq = scipy.linalg.qr(A, mode="economic", check_finite=False)
+            p = scipy.linalg.solve_triangular(Rq, Q.conj().T @ rhs, check_finite=False)
+        else:
+            p = scipy.linalg.solve(A, rhs, check_finite=False)
+        out.append((p, p[s.elements], q))
+    return out
 
 
 def radiated_power(problem: Problem, k: float, kx: float, velocity, **air) -> np.ndarray:
-    """W′ per right-hand side: the far field for k_x < k, the surface integral
-    ½ Re ∮ P v_n* ds (zero: no wave propagates) for k_x > k."""
-    _, pe, q = solve(problem, k, kx, velocity, **air)
-    if k * k - kx * kx > 0:
-        return far_field_power(problem.points, pe, q, k, kx, ground_z=problem.ground_z, **air)
-    return surface_power(problem.points, pe, np.asarray(velocity, complex))
+    """W′ (ground, c): the far field (:func:`far_field_power`) for k_x < k, the surface
+    integral ½ Re ∮ P v_n* ds (zero: no wave propagates) for k_x > k."""
+    out = []
+    for z, (_, pe, q) in zip(problem.grounds, solve(problem, k, kx, velocity, **air),
+                             strict=True):
+        if k * k - kx * kx > 0:
+            out.append(far_field_power(problem.points, pe, q, k, kx, ground_z=z, **air))
+        else:
+            out.append(surface_power(problem.points, pe, np.asarray(velocity, complex)))
+    return np.array(out)
 
 
 def radiation_efficiency(problem: Problem, k: float, kx: float, velocity, *,
                          rho0: float = AIR_DENSITY, c0: float = SOUND_SPEED) -> np.ndarray:
-    """σ = W′ / (ρ0 c0 ∮⟨v_n²⟩ ds) per right-hand side (brief formula; ⟨v_n²⟩ = ½|v_n|²)."""
+    """σ = W′ / (ρ0 c0 ∮⟨v_n²⟩ ds) with ⟨v_n²⟩ = ½|v_n|² (ground, c)."""
     power = radiated_power(problem, k, kx, velocity, rho0=rho0, c0=c0)
     return power / (rho0 * c0 * surface_mean_square(problem.points, velocity))
 
@@ -629,13 +677,25 @@ def line_monopole_ground_ratio(kappa_h) -> np.ndarray:
     return 1.0 + sp.j0(2 * np.asarray(kappa_h, float))
 
 
+def line_dipole_ground_ratio(kappa_h, direction: str) -> np.ndarray:
+    """W/W_free of a line dipole at height h over a rigid plane: 1 + J0(x) + J2(x) for a
+    dipole parallel to the plane (lateral; its image has the same moment) and 1 − J0(x) + J2(x)
+    for one normal to it (vertical; the image's moment is reversed), x = 2κh. From the far
+    field cos(θ − θ_e)(1 ± e^{iκ 2h sinθ}) integrated over θ with
+    ∫ cos(x sinθ) cos(2mθ) dθ = 2π J_2m(x)."""
+    x = 2 * np.asarray(kappa_h, float)
+    if direction == "lateral":
+        return 1.0 + sp.j0(x) + sp.jv(2, x)
+    return 1.0 - sp.j0(x) + sp.jv(2, x)
+
+
 # ----------------------------------------------------------------------------- the rail
 def efficiency_table(section: Section, frequencies, ratios, *, radiating=None,
-                     ground_z: float | None = None, rho0: float = AIR_DENSITY,
-                     c0: float = SOUND_SPEED, chief: int | None = None,
-                     directions=DIRECTIONS) -> tuple[np.ndarray, int]:
-    """σ (direction, frequency, ratio) of the rigid-section motions at k_x = β k for each β of
-    ``ratios`` on one boundary mesh, and the number of CHIEF points used (default count
+                     ground_z=None, rho0: float = AIR_DENSITY, c0: float = SOUND_SPEED,
+                     chief: int | None = None, directions=DIRECTIONS) -> tuple[np.ndarray, int]:
+    """σ (ground, direction, frequency, ratio) of the rigid-section motions at k_x = β k for
+    each β of ``ratios`` on one boundary mesh, for each ground of ``ground_z`` (as in
+    :func:`build_problem`), and the number of CHIEF points used (default count
     :func:`default_chief_count` at the highest frequency)."""
     frequencies = np.atleast_1d(np.asarray(frequencies, float))
     ratios = np.atleast_1d(np.asarray(ratios, float))
@@ -647,11 +707,11 @@ def efficiency_table(section: Section, frequencies, ratios, *, radiating=None,
         chief = default_chief_count(section, frequencies.max(), c0)
     problem = build_problem(section, ground_z=ground_z, chief=chief)
     v = rigid_velocity(section, radiating, directions)
-    out = np.empty((len(directions), frequencies.size, ratios.size))
+    out = np.empty((len(problem.grounds), len(directions), frequencies.size, ratios.size))
     for i, f in enumerate(frequencies):
         k = 2 * np.pi * f / c0
         for j, beta in enumerate(ratios):
-            out[:, i, j] = radiation_efficiency(problem, k, beta * k, v, rho0=rho0, c0=c0)
+            out[:, :, i, j] = radiation_efficiency(problem, k, beta * k, v, rho0=rho0, c0=c0)
     return out, problem.n_chief
 
 
@@ -659,14 +719,11 @@ def _table_task(args):
     """One worker task: the σ tables of one mesh for some frequencies, for each ground gap."""
     vertices, tags, rad_tags, h, freqs, ratios, gaps, rho0, c0 = args
     section = section_from_polygon(vertices, tags, h)
-    radiating = section.mask(rad_tags)
     foot = float(np.min(vertices[:, 1]))
-    out, chief = [], 0
-    for gap in gaps:
-        sigma, chief = efficiency_table(section, freqs, ratios, radiating=radiating, rho0=rho0,
-                                        c0=c0, ground_z=None if gap is None else foot - gap)
-        out.append(sigma)
-    return np.stack(out), section.n_elements, chief
+    sigma, chief = efficiency_table(
+        section, freqs, ratios, radiating=section.mask(rad_tags), rho0=rho0, c0=c0,
+        ground_z=[None if gap is None else foot - gap for gap in gaps])
+    return sigma, section.n_elements, chief
 
 
 def efficiency_tables(vertices, tags, frequencies, ratios, *, radiating_tags=PROFILE_TAGS,

@@ -45,3 +45,8 @@ contact:
 wheelset_rigid_body:
   mass: 1007.0
   roll_inertia: 527.0
+
+# the rail BEM on a short wavenumber table and coarse elements (seconds)
+rail_radiation:
+  wavenumber_ratios: [0.0, 0.5, 0.9, 1.5]
+  max_element_length: 0.02
