@@ -230,12 +230,15 @@ def test_rail_radiation_rail_is_a_2d_dipole_at_low_frequency(rail):
     dipole: the cylinder's σ_1 ≈ π(ka)³/2); log–log slope 3 ± 0.05 per octave step, at β = 0
     and 0.5. Over the rigid plane 5 cm below the foot the lateral dipole and its image add
     (W/W_free ≥ 2; measured 2.47, more than the point dipoles' 2 as the plane so close also
-    adds blockage) and the vertical ones cancel (a quadrupole: W/W_free < 0.01)."""
+    adds blockage) and the vertical ones cancel (a quadrupole: W/W_free < 0.01, σ ∝ (ka)⁵,
+    slope 5 ± 0.05)."""
     v, tags = rail
     f = np.array([5.0, 10.0, 20.0, 40.0])
     sigma, _, _ = rr.efficiency_tables(v, tags, f, [0.0, 0.5], gaps=(None, 0.05))
-    slopes = np.diff(np.log(sigma[0]), axis=1) / np.log(2.0)
-    assert np.all(np.abs(slopes - 3.0) < 0.05), slopes
+    slopes = np.diff(np.log(sigma), axis=2) / np.log(2.0)        # (ground, direction, step, β)
+    assert np.all(np.abs(slopes[0] - 3.0) < 0.05), slopes[0]
+    assert np.all(np.abs(slopes[1, 0] - 5.0) < 0.05), slopes[1, 0]
+    assert np.all(np.abs(slopes[1, 1] - 3.0) < 0.05), slopes[1, 1]
     ratio = sigma[1, :, 0, 0] / sigma[0, :, 0, 0]
     assert 2.0 <= ratio[1] < 3.0
     assert ratio[0] < 0.01

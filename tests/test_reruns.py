@@ -233,3 +233,54 @@ def test_plotting_edit_reruns_only_figures(repo, module):
     jobs = _edit_and_dry_run(repo, module)
     assert jobs, f"editing rollnoise.{module} must rerun its figures"
     assert all(_is_figure(j) for j in jobs), [j.rule for j in jobs if not _is_figure(j)]
+
+
+# --- the rail BEM: its profile reruns it and its figure only; nothing upstream of the noise
+# on the wheel or track side reruns it (the efficiencies are tabulated over k_x/k) -----------
+
+RAIL_BEM = {"rail_radiation", "figure_rail_radiation"}
+
+
+def test_rail_radiation_profile_change_reruns_only_the_rail_bem(repo):
+    original = repo / "config/rails/60E1.csv"
+    text = original.read_text()
+    changed = text.replace("0.00825,0.12200,web", "0.00850,0.12200,web")
+    assert changed != text
+    (repo / "config/rails/changed.csv").write_text(changed)
+    jobs = _with_change(repo, "rail_profile",
+                        {"rail_radiation": {"profile": "config/rails/changed.csv"}})
+    # results_report names the config files in its params: the extra file reruns it
+    assert _rules(jobs) - {"results_report"} == RAIL_BEM, _rules(jobs)
+    # editing the profile file itself (an input of the rule) reruns exactly the rail BEM
+    before = original.read_bytes()
+    try:
+        original.write_text(changed)
+        assert _rules(dry_run(repo, "--configfile", TINY)) == RAIL_BEM
+    finally:
+        original.write_bytes(before)
+
+
+def test_rail_radiation_not_rerun_by_roughness_track_wheel_or_speed_changes(repo):
+    track = _tiny().get("track", {})
+    material = {**yaml.safe_load((repo / "config/config.yaml").read_text())["material"],
+                "density": 7800.0}
+    changes = {
+        "roughness": {"roughness": {"extrapolation": "slope"}},
+        "pad": {"track": {**track, "vertical": {**track.get("vertical", {}),
+                                                "pad_stiffness": 1.0e+8}}},
+        "material": {"material": material},
+        "speed": {"study": {**_tiny()["study"], "speeds_kmh": [100, 150, 200]}},
+        "wheel_radiation": {"radiation": {"elements_per_wavelength": 8}},
+    }
+    for name, change in changes.items():
+        rules = _rules(_with_change(repo, f"rail_{name}", change))
+        assert rules, name
+        assert not rules & RAIL_BEM, (name, rules)
+    wheel = repo / "tests/data/tiny/wheels/straight_web.yaml"
+    before = wheel.read_bytes()
+    try:
+        wheel.write_bytes(before + b"\n# an edit of the wheel profile file\n")
+        rules = _rules(dry_run(repo, "--configfile", TINY))
+        assert "mesh" in rules and not rules & RAIL_BEM, rules
+    finally:
+        wheel.write_bytes(before)

@@ -247,8 +247,9 @@ def green_2d(r, k: float, kx: float):
     κ² < 0 (γ = √(k_x² − k²)):  G = K0(γr)/(2π),  dG/dr = −γ K1(γr)/(2π).
 
     Both solve (∇² + κ²)G = −δ (e^{+iωt}: H^(2) is outgoing, K0 decays), as the 3-D
-    e^{−ikR}/(4πR) integrated along x with e^{−ik_x x} (Duhamel, J. Sound Vib. 197, 1996,
-    547–571, eq. 9). H^(2) = J − iY from the cephes J0, Y0, J1, Y1."""
+    e^{−ikR}/(4πR) integrated along x with e^{−ik_x x} (the 2.5-D Green's function, e.g.
+    Duhamel, J. Sound Vib. 197, 1996, 547–571; docs/bem.md, "Formulation"). H^(2) = J − iY
+    from the cephes J0, Y0, J1, Y1."""
     kappa2 = k * k - kx * kx
     if kappa2 > 0:
         kappa = np.sqrt(kappa2)
@@ -653,16 +654,17 @@ def radiation_efficiency(problem: Problem, k: float, kx: float, velocity, *,
 def cylinder_efficiency(n: int, ka) -> np.ndarray:
     """Exact 2-D radiation efficiency of an infinite cylinder of radius a with normal velocity
     V cos(nθ): σ_n = 2/(π ka |H_n^(2)′(ka)|²) (P = A H_n^(2)(kr) cos nθ and the Wronskian
-    J_n Y_n′ − J_n′ Y_n = 2/(πx); e.g. Junger & Feit, Sound, Structures and Their
-    Interaction, 1986, ch. 6)."""
+    J_n Y_n′ − J_n′ Y_n = 2/(πx); derived in docs/bem.md, "The wavenumber along the rail";
+    cf. Junger & Feit, Sound, Structures and Their Interaction, 1986)."""
     x = np.asarray(ka, float)
     return 2.0 / (np.pi * x * (sp.jvp(n, x) ** 2 + sp.yvp(n, x) ** 2))
 
 
 def cylinder_efficiency_25d(n: int, ka, beta) -> np.ndarray:
     """2.5-D cylinder, velocity V cos(nθ) e^{−ik_x x}, β = k_x/k: σ = σ_n(κa)/√(1 − β²) with
-    κa = ka√(1 − β²) for β < 1 and 0 for β > 1. The factor k/κ = 1/√(1 − β²): P = A H_n(κr)
-    with κ A H_n′(κa) = −ikρ0c0V, so the surface power carries (k/κ) × the 2-D one at κa."""
+    κa = ka√(1 − β²) for β < 1 and 0 for β > 1 (docs/bem.md, "The wavenumber along the
+    rail"). The factor k/κ = 1/√(1 − β²): P = A H_n(κr) with κ A H_n′(κa) = −ikρ0c0V, so the
+    surface power carries (k/κ) × the 2-D one at κa."""
     beta = np.asarray(beta, float)
     root = np.sqrt(np.clip(1 - beta ** 2, 0, None))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -772,12 +774,17 @@ def interpolate_efficiency(sigma, ratios, beta) -> np.ndarray:
     sigma = np.asarray(sigma, float)
     ratios = np.asarray(ratios, float)
     sub = ratios < 1.0
-    r, s = ratios[sub], sigma[..., sub]
-    b = np.broadcast_to(np.asarray(beta, float), sigma.shape[:-1])
-    flat_s = s.reshape(-1, r.size)
-    flat_b = np.clip(b.reshape(-1), r[0], r[-1])
-    out = np.array([np.interp(bb, r, ss) for bb, ss in zip(flat_b, flat_s, strict=True)])
-    return np.where(b.reshape(-1) < 1.0, out, 0.0).reshape(b.shape)
+    r, s = ratios[sub], sigma[..., sub].reshape(-1, int(np.count_nonzero(sub)))
+    b = np.broadcast_to(np.asarray(beta, float), sigma.shape[:-1]).reshape(-1)
+    if r.size == 1:
+        out = s[:, 0]
+    else:
+        x = np.clip(b, r[0], r[-1])
+        i = np.clip(np.searchsorted(r, x, side="right") - 1, 0, r.size - 2)
+        t = (x - r[i]) / (r[i + 1] - r[i])
+        rows = np.arange(s.shape[0])
+        out = (1 - t) * s[rows, i] + t * s[rows, i + 1]
+    return np.where(b < 1.0, out, 0.0).reshape(sigma.shape[:-1])
 
 
 def check_rail_radiation(config, source="config") -> None:
