@@ -24,3 +24,16 @@ def test_track_figures_draw(tmp_path):
                       ("r", plots_track.plot_roughness(rough, filt))):
         fig.savefig(tmp_path / f"{name}.png", dpi=50)
         assert (tmp_path / f"{name}.png").stat().st_size > 1000
+
+
+def test_rail_radiation_figure_draws_free_field_ground_and_ratios(tmp_path):
+    from rollnoise import rail_radiation
+
+    params = {**CONFIG["rail_radiation"], "wavenumber_ratios": [0.5, 0.95, 1.5],
+              "max_element_length": 0.02}
+    ds = rail_radiation.rail_radiation_dataset(params, [100.0, 1000.0])
+    fig = plots_track.plot_rail_radiation_efficiency(ds)
+    # two panels; per panel β = 0, 0.5, 0.95, each in free field and over the ground
+    assert [len(ax.get_lines()) for ax in fig.axes[:2]] == [6, 6]
+    fig.savefig(tmp_path / "rail.png", dpi=50)
+    assert (tmp_path / "rail.png").stat().st_size > 1000
