@@ -28,8 +28,8 @@ WHEEL_STAGES = {"mesh", "matrices", "modes", "campbell", "mobility"}
 # sound power per wheel, its aggregation over wheels (study tables), the total rolling noise
 # (wheel + rail + sleepers) and the results summary
 SWL_AGGREGATES = {"swl", "swl_study", "total_swl", "results_report"}
-# the rail's 2.5-D BEM: only a change of its own config section (the rail profile) reruns it
-RAIL_BEM = "rail_radiation"
+# the total rolling noise and its figures: downstream of the rail BEM and of the wheel's SWL
+TOTALS = {"total_swl", "figure_total_spectra", "figure_total_difference"}
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +73,7 @@ def test_roughness_change_schedules_no_wheel_stage(repo):
 def test_roughness_change_reruns_the_totals_never_the_rail_bem(repo):
     rules = _rules(_with_change(repo, "roughness", {"roughness": {"extrapolation": "slope"}}))
     assert "total_swl" in rules, rules
-    assert RAIL_BEM in _all_rules(repo) and RAIL_BEM not in rules, rules
+    assert "rail_radiation" in _all_rules(repo) and "rail_radiation" not in rules, rules
 
 
 def _numeric_leaf(section, path=()):
@@ -91,26 +91,27 @@ def _numeric_leaf(section, path=()):
 def test_rail_profile_change_schedules_the_rail_bem_and_what_follows_only(repo):
     """A change of the rail_radiation section (the rail's cross-section and its BEM): the BEM,
     the totals, their figures and the report; no response, no wheel sound power."""
-    section = yaml.safe_load((repo / "config/config.yaml").read_text())[RAIL_BEM]
+    section = yaml.safe_load((repo / "config/config.yaml").read_text())["rail_radiation"]
     path, value = _numeric_leaf(section)
     change = {}
     node = change
     for key in path[:-1]:
         node = node.setdefault(key, {})
     node[path[-1]] = value * 1.05 if isinstance(value, float) else value + 1
-    jobs = _with_change(repo, "rail_profile", {RAIL_BEM: change})
+    jobs = _with_change(repo, "rail_section", {"rail_radiation": change})
     rules = _rules(jobs)
-    assert {RAIL_BEM, "total_swl", "results_report"} <= rules, rules
-    assert all(j.rule in {RAIL_BEM, "total_swl", "results_report"} or _is_figure(j)
+    assert {"rail_radiation", "total_swl", "results_report"} <= rules, rules
+    assert all(j.rule in {"rail_radiation", "total_swl", "results_report"} or _is_figure(j)
                for j in jobs), rules
     figures = {p for j in jobs if _is_figure(j) for p in j.output}
-    assert figures and all("/figures/total_" in p or RAIL_BEM in p for p in figures), figures
+    assert figures and all("/figures/total_" in p or "rail_radiation" in p
+                           for p in figures), figures
 
 
 def test_added_speed_reruns_that_speeds_responses_and_the_totals(repo):
     jobs = _speed_jobs(repo)
     rules = _rules(jobs)
-    assert "total_swl" in rules and RAIL_BEM not in rules, rules
+    assert "total_swl" in rules and "rail_radiation" not in rules, rules
     assert {j.wildcards["speed"] for j in jobs if j.rule == "response"} == {"150"}
 
 
@@ -287,3 +288,57 @@ def test_plotting_edit_reruns_only_figures(repo, module):
     jobs = _edit_and_dry_run(repo, module)
     assert jobs, f"editing rollnoise.{module} must rerun its figures"
     assert all(_is_figure(j) for j in jobs), [j.rule for j in jobs if not _is_figure(j)]
+
+
+# --- the rail BEM: its profile reruns it and its figure only; nothing upstream of the noise
+# on the wheel or track side reruns it (the efficiencies are tabulated over k_x/k) -----------
+
+RAIL_BEM = {"rail_radiation", "figure_rail_radiation"}
+
+
+def test_rail_radiation_profile_change_reruns_only_the_rail_bem(repo):
+    original = repo / "config/rails/60E1.csv"
+    text = original.read_text()
+    changed = text.replace("0.00825,0.12200,web", "0.00850,0.12200,web")
+    assert changed != text
+    (repo / "config/rails/changed.csv").write_text(changed)
+    jobs = _with_change(repo, "rail_profile",
+                        {"rail_radiation": {"profile": "config/rails/changed.csv"}})
+    # results_report names the config files in its params: the extra file reruns it (and
+    # it reports the totals); the totals follow the rail's efficiencies
+    assert _rules(jobs) - {"results_report"} == RAIL_BEM | TOTALS, _rules(jobs)
+    # editing the profile file itself (an input of the rule) reruns exactly the rail BEM and
+    # what follows it
+    before = original.read_bytes()
+    try:
+        original.write_text(changed)
+        assert _rules(dry_run(repo, "--configfile", TINY)) - {"results_report"} == \
+            RAIL_BEM | TOTALS
+    finally:
+        original.write_bytes(before)
+
+
+def test_rail_radiation_not_rerun_by_roughness_track_wheel_or_speed_changes(repo):
+    track = _tiny().get("track", {})
+    material = {**yaml.safe_load((repo / "config/config.yaml").read_text())["material"],
+                "density": 7800.0}
+    changes = {
+        "roughness": {"roughness": {"extrapolation": "slope"}},
+        "pad": {"track": {**track, "vertical": {**track.get("vertical", {}),
+                                                "pad_stiffness": 1.0e+8}}},
+        "material": {"material": material},
+        "speed": {"study": {**_tiny()["study"], "speeds_kmh": [100, 150, 200]}},
+        "wheel_radiation": {"radiation": {"elements_per_wavelength": 8}},
+    }
+    for name, change in changes.items():
+        rules = _rules(_with_change(repo, f"rail_{name}", change))
+        assert rules, name
+        assert not rules & RAIL_BEM, (name, rules)
+    wheel = repo / "tests/data/tiny/wheels/straight_web.yaml"
+    before = wheel.read_bytes()
+    try:
+        wheel.write_bytes(before + b"\n# an edit of the wheel profile file\n")
+        rules = _rules(dry_run(repo, "--configfile", TINY))
+        assert "mesh" in rules and not rules & RAIL_BEM, rules
+    finally:
+        wheel.write_bytes(before)
