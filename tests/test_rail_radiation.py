@@ -244,6 +244,18 @@ def test_rail_radiation_rail_is_a_2d_dipole_at_low_frequency(rail):
     assert ratio[0] < 0.01
 
 
+def test_rail_radiation_rail_mesh_is_converged(rail):
+    """The default mesh (6 elements per wavelength, at most 1 cm) against one twice as fine, at
+    100 Hz … 10 kHz, β = 0 and 0.8, free field and over the plane: within 1 % (measured
+    0.5 %)."""
+    v, tags = rail
+    f = [100.0, 1000.0, 3150.0, 6300.0, 10000.0]
+    default, _, _ = rr.efficiency_tables(v, tags, f, [0.0, 0.8], gaps=(None, 0.05))
+    fine, _, _ = rr.efficiency_tables(v, tags, f, [0.0, 0.8], gaps=(None, 0.05),
+                                      elements_per_wavelength=12, max_length=0.005)
+    assert np.abs(default / fine - 1.0).max() < 0.01
+
+
 def test_rail_radiation_far_field_and_surface_power_agree(rail):
     """Two routes to W′: the far field (used) and ½ Re ∮ P v_n* ds, for the rail in free field
     and over the plane at 200 Hz, 1 kHz, 4 kHz and β = 0, 0.7: within 1e-3."""

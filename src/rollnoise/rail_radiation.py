@@ -361,7 +361,7 @@ class PairRule:
         return cached
 
 
-def pair_rule(section: Section, rows, *, mirror_z: float | None = None, n_gauss: int = 4,
+def pair_rule(section: Section, rows, *, mirror_z: float | None = None, n_gauss: int = 3,
               n_side: int = 12, near_factor: float = 1.5) -> PairRule:
     """The quadrature of row points ``rows`` (M, 2) over the elements of ``section``, or of its
     mirror image in the plane z = ``mirror_z`` (image points y′ = (y, 2z_g − z), normals
@@ -384,6 +384,10 @@ def pair_rule(section: Section, rows, *, mirror_z: float | None = None, n_gauss:
     xi_star, dist = _nearest_xi(X, rows)
     lengths = element_lengths(section)
     im, ie = np.nonzero(dist < near_factor * lengths[None])
+    # the regular values of special pairs are replaced: keep them finite (a Gauss point may
+    # sit on the row point, e.g. ξ = 0 of an odd rule on the element's middle node)
+    R[im, ie] = 1.0
+    D[im, ie] = 0.0
     xs, ws = split_rule(xi_star[im, ie], n_side)
     sy, sz, sjac, sny, snz, sN = element_points(X[ie], xs)        # (P, S)
     dys, dzs = sy - rows[im, 0, None], sz - rows[im, 1, None]
