@@ -256,6 +256,16 @@ def test_rail_radiation_rail_mesh_is_converged(rail):
     assert np.abs(default / fine - 1.0).max() < 0.01
 
 
+def test_rail_radiation_table_does_not_depend_on_the_number_of_workers(rail):
+    """Frequency chunks in 1 or 2 processes give the identical table (one CHIEF set per mesh)."""
+    v, tags = rail
+    f = [100.0, 400.0, 1000.0, 8000.0, 10000.0]
+    one = rr.efficiency_tables(v, tags, f, [0.0, 1.5], max_length=0.02, workers=1)
+    two = rr.efficiency_tables(v, tags, f, [0.0, 1.5], max_length=0.02, workers=2)
+    for a, b in zip(one, two, strict=True):
+        assert np.array_equal(a, b)
+
+
 def test_rail_radiation_far_field_and_surface_power_agree(rail):
     """Two routes to W′: the far field (used) and ½ Re ∮ P v_n* ds, for the rail in free field
     and over the plane at 200 Hz, 1 kHz, 4 kHz and β = 0, 0.7: within 1e-3."""

@@ -400,7 +400,7 @@ def pair_rule(section: Section, rows, *, mirror_z: float | None = None, n_gauss:
 def free_term(rule: PairRule) -> np.ndarray:
     """C(x) = 1 + ∮ ∂G_s/∂n_y ds_y, G_s = −ln r/(2π), with the quadrature of ``rule`` (rows,):
     ½ on smooth parts of Γ, 1 − α/(2π) at a corner of interior angle α, 0 inside the body."""
-    (h,) = rule.integrate(lambda R, D: (-D / (2 * np.pi * R * R),))
+    (h,) = rule.integrate(lambda R, D: (static_green_2d(R)[1] * D / R,))
     return 1.0 + h.sum(axis=(1, 2))
 
 
@@ -461,13 +461,6 @@ def chief_points(section: Section, count: int, *, seed: int = 0, min_depth: floa
 
 
 # ----------------------------------------------------------------------------- solver
-def incidence(section: Section) -> np.ndarray:
-    """(element·3, node) 0/1 matrix scattering element-node integrals onto the nodal pressure."""
-    inc = np.zeros((section.n_elements * 3, section.n_nodes))
-    inc[np.arange(section.n_elements * 3), section.elements.ravel()] = 1.0
-    return inc
-
-
 @dataclass
 class BoundaryPoints:
     """Gauss points on the elements for surface and far-field integrals: positions ``y``
@@ -485,7 +478,7 @@ def boundary_points(section: Section, n_gauss: int = 6) -> BoundaryPoints:
     return BoundaryPoints(np.stack([yy, yz], -1), np.stack([ny, nz], -1), w * jac, N[0])
 
 
-def surface_power(points: BoundaryPoints, pressure_e, velocity, ) -> np.ndarray:
+def surface_power(points: BoundaryPoints, pressure_e, velocity) -> np.ndarray:
     """W′ = ½ Re ∮ P v_n* ds per right-hand side (the power per unit length through Γ; the
     definition, used where no wave propagates: k_x > k)."""
     p = np.einsum("qa,eac->eqc", points.N, pressure_e)
@@ -551,7 +544,6 @@ class Problem:
     direct: PairRule
     images: tuple
     c: np.ndarray
-    inc: np.ndarray
     points: BoundaryPoints
     grounds: tuple
 
@@ -589,8 +581,7 @@ def build_problem(section: Section, *, ground_z=None, chief=0, seed: int = 0) ->
                          "closed counter-clockwise curve")
     c[section.n_nodes:] = 0.0
     images = tuple(None if z is None else pair_rule(section, rows, mirror_z=z) for z in grounds)
-    return Problem(section, rows, direct, images, c, incidence(section),
-                   boundary_points(section), grounds)
+    return Problem(section, rows, direct, images, c, boundary_points(section), grounds)
 
 
 def system(problem: Problem, k: float, kx: float, velocity, *, rho0: float = AIR_DENSITY,
@@ -723,12 +714,12 @@ def efficiency_table(section: Section, frequencies, ratios, *, radiating=None,
 
 def _table_task(args):
     """One worker task: the σ tables of one mesh for some frequencies, for each ground gap."""
-    vertices, tags, rad_tags, h, freqs, ratios, gaps, rho0, c0 = args
+    vertices, tags, rad_tags, h, freqs, ratios, gaps, rho0, c0, chief = args
     section = section_from_polygon(vertices, tags, h)
     foot = float(np.min(vertices[:, 1]))
     sigma, chief = efficiency_table(
         section, freqs, ratios, radiating=section.mask(rad_tags), rho0=rho0, c0=c0,
-        ground_z=[None if gap is None else foot - gap for gap in gaps])
+        chief=chief, ground_z=[None if gap is None else foot - gap for gap in gaps])
     return sigma, section.n_elements, chief
 
 
@@ -749,9 +740,14 @@ def efficiency_tables(vertices, tags, frequencies, ratios, *, radiating_tags=PRO
     tasks, index = [], []
     for h in np.unique(lengths):
         members = np.flatnonzero(lengths == h)
+        # one CHIEF set per mesh (its highest frequency), whatever the chunks: the table does
+        # not depend on the number of workers
+        chief = default_chief_count(section_from_polygon(vertices, tags, h),
+                                    frequencies[members].max(), c0)
         for chunk in np.array_split(members, min(max(1, workers), members.size)):
             tasks.append((vertices, list(tags), list(radiating_tags), float(h),
-                          frequencies[chunk], np.asarray(ratios, float), list(gaps), rho0, c0))
+                          frequencies[chunk], np.asarray(ratios, float), list(gaps), rho0, c0,
+                          chief))
             index.append(chunk)
     if workers > 1 and len(tasks) > 1:
         from concurrent.futures import ProcessPoolExecutor
@@ -794,8 +790,8 @@ def interpolate_efficiency(sigma, ratios, beta) -> np.ndarray:
 def check_rail_radiation(config, source="config") -> None:
     """Parse-time checks of ``config['rail_radiation']`` that the schema cannot express: the
     profile polygon (:func:`read_profile`), the radiating tags against the profile's tags, the
-    wavenumber ratios away from 1, the ground plane below the foot. One :class:`ConfigError`
-    naming the config source and key for the first bad value."""
+    wavenumber ratios away from 1 (the schema holds the ranges: ratios ≥ 0, ground distances
+    > 0). One :class:`ConfigError` naming the config source and key for the first bad value."""
     params = config.get("rail_radiation") or {}
     where = str(source)
     profile = params.get("profile", DEFAULT_PROFILE)
