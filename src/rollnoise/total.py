@@ -36,6 +36,7 @@ import numpy as np
 import xarray as xr
 
 from rollnoise import rail, soundpower, track
+from rollnoise.rail_radiation import interpolate_efficiency
 
 SOURCES = ("wheel", "rail", "sleeper", "total")
 DIRECTIONS = ("vertical", "lateral")
@@ -117,8 +118,6 @@ def rail_radiation_efficiency(rail_radiation: xr.Dataset, band_centre,
     ``wavenumber_ratio`` dimension, at β = :func:`least_decaying_wavenumber_ratio` per
     direction and band by :func:`rollnoise.rail_radiation.interpolate_efficiency` (linear in β
     below 1, held above the largest tabulated β < 1, 0 for a subsonic wave, β ≥ 1)."""
-    from rollnoise.rail_radiation import interpolate_efficiency
-
     sigma = rail_radiation["radiation_efficiency"]
     sigma = sigma.drop_vars([c for c in sigma.coords if c not in sigma.dims])
     centres = np.asarray(band_centre, dtype=float)
