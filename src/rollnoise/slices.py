@@ -67,14 +67,35 @@ def radiation(config: Mapping, wheel: str | None = None) -> dict:
             for section, keys in RADIATION_KEYS.items()}
 
 
+#: track keys only the total-noise stage reads (the sleepers' radiating face): left out of the
+#: track, table and response slices, so that changing them reruns the totals only
+TOTAL_ONLY_TRACK_KEYS = ("sleeper_radiation",)
+
+
+def _track_section(config: Mapping) -> dict:
+    """The ``track`` section without :data:`TOTAL_ONLY_TRACK_KEYS`."""
+    return {key: value for key, value in config["track"].items()
+            if key not in TOTAL_ONLY_TRACK_KEYS}
+
+
 def track(config: Mapping, wheel: str | None = None) -> dict:
     """Rail, pads, sleepers and contact (track.nc)."""
-    return _pick(config, "track", "contact", "material", "frequency")
+    return {"track": _track_section(config), **_pick(config, "contact", "material", "frequency")}
 
 
 def table_track(config: Mapping, wheel: str | None = None) -> dict:
     """The track parameters of Table 1."""
-    return _pick(config, "track")
+    return {"track": _track_section(config)}
+
+
+def rail_radiation(config: Mapping, wheel: str | None = None) -> dict:
+    """The rail BEM's values: its section, the air and the analysis range (the band centres).
+    Not the track: the efficiencies are tabulated over k_x/k, so a track change never reruns
+    the BEM."""
+    rad = config.get("radiation", {})
+    return {"rail_radiation": config.get("rail_radiation", {}),
+            "radiation": {k: rad[k] for k in ("air_density", "sound_speed") if k in rad},
+            "frequency": {k: config["frequency"][k] for k in ("min_hz", "max_hz")}}
 
 
 def roughness(config: Mapping, wheel: str | None = None) -> dict:
@@ -90,7 +111,8 @@ def contact_filter(config: Mapping, wheel: str | None = None) -> dict:
 def response(config: Mapping, wheel: str | None = None) -> dict:
     """Frequencies, track, contact and the radiation model of the coupled response, with the
     wheel models of ``wheel`` (:func:`mobility`)."""
-    return {**_pick(config, "frequency", "track", "contact", "material"),
+    return {"frequency": config["frequency"], "track": _track_section(config),
+            **_pick(config, "contact", "material"),
             "radiation": {"model": config["radiation"].get("model", "efficiency")},
             **mobility(config, wheel)}
 
@@ -101,10 +123,19 @@ def swl(config: Mapping, wheel: str | None = None) -> dict:
             "study": {"speeds_kmh": config["study"]["speeds_kmh"]}}
 
 
+def total_swl(config: Mapping, wheel: str | None = None) -> dict:
+    """The whole track (the sleepers' face; the rail waves that pick the rail efficiency's
+    wavenumber ratio) and the air of the total rolling noise."""
+    rad = config["radiation"]
+    return {"track": config["track"],
+            "radiation": {k: rad[k] for k in ("air_density", "sound_speed") if k in rad}}
+
+
 #: stage -> its slice function
 SLICES: dict[str, Callable[[Mapping, str | None], dict]] = {
     f.__name__: f for f in (mesh, matrices, modes, rigid_body, campbell, mobility, radiation,
-                            track, table_track, roughness, contact_filter, response, swl)}
+                            rail_radiation, track, table_track, roughness, contact_filter,
+                            response, swl, total_swl)}
 
 
 def config_slice(stage: str, config: Mapping, wheel: str | None = None) -> dict:

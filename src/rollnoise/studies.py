@@ -274,6 +274,9 @@ STUDY_STAGES = {
     "contact_filter": ("roughness",),
     "response": ("modes", "rigid_body", "contact_filter", "roughness"),
     "swl": ("response", "radiation"),
+    "rail_radiation": (),
+    # one file over the study's wheels: their swl and responses (StudyPlan.total_wheels)
+    "total_swl": ("swl", "response", "rail_radiation"),
 }
 #: stage -> its file, relative to a results folder
 STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
@@ -281,7 +284,8 @@ STUDY_FILES = {"profile": "wheels/{wheel}.yaml", "mesh": "{wheel}/mesh.nc",
                "track": "track.nc", "rigid_body": "{wheel}/rigid_body.nc",
                "radiation": "{wheel}/radiation.nc", "roughness": "roughness.nc",
                "contact_filter": "contact_filter.nc", "response": "{wheel}/response/{speed}.nc",
-               "swl": "{wheel}/swl.nc"}
+               "swl": "{wheel}/swl.nc", "rail_radiation": "rail_radiation.nc",
+               "total_swl": "total_swl.nc"}
 
 
 class StudyPlan:
@@ -333,6 +337,10 @@ class StudyPlan:
             return touches({variant: self.studies[study].changes(variant)}, ["wheel"], wheel)
         if SLICES[stage](self.config(study, variant), wheel) != SLICES[stage](self.base, wheel):
             return True
+        if stage == "total_swl":      # any wheel of the total counts
+            return self.touches(study, variant, "rail_radiation") or any(
+                self.touches(study, variant, up, w) for up in ("swl", "response")
+                for w in self.total_wheels(study, variant, self.base["study"]["wheels"]))
         for up in STUDY_STAGES[stage]:
             up_wheel = self._upstream_wheel(study, variant, stage, up, wheel)
             if up_wheel is None and wheel is not None:
@@ -366,6 +374,17 @@ class StudyPlan:
                 if not (modal(self.config(study, v))
                         and borrows_efficiencies(self.config(study, v), wheel))]
 
+    def total_wheels(self, study: str | None, variant: str | None, wheels) -> list[str]:
+        """The wheels of ``wheels`` in the total rolling noise of ``variant`` (all of them for
+        the main study, ``study`` None): those whose sound power the study compares."""
+        if study is None:
+            return list(wheels)
+        return [w for w in wheels if variant in self.compared(study, w)]
+
+    def totals(self, study: str) -> list[tuple[str, str]]:
+        """[(variant, total_swl.nc)] of every variant of ``study``."""
+        return [(v, self.path("total_swl", study, v)) for v in self.studies[study].variants]
+
     def comparison(self, study: str, wheels) -> list[tuple[str, str, str]]:
         """[(variant, wheel, swl.nc)] compared for ``study``, in table order per variant."""
         return [(v, wheel, self.path("swl", study, v, wheel))
@@ -387,11 +406,19 @@ def _with_difference(table: pd.DataFrame, value: str, reference: str | None,
     return out
 
 
+#: sources of the total-noise datasets a comparison adds beside the wheel's own swl.nc
+TOTAL_SOURCES = ("rail", "sleeper", "total")
+
+
 def compare_swl(swls: Mapping[tuple[str, str], xr.Dataset],
-                reference: str | None = None) -> pd.DataFrame:
+                reference: str | None = None,
+                totals: Mapping[str, xr.Dataset] | None = None) -> pd.DataFrame:
     """Overall A-weighted sound power level ``lwa`` (dB(A) re 1 pW) per variant, wheel and the
     dims of ``lwa`` in each wheel's swl dataset (model, speed_kmh); with ``reference`` (a
-    variant) also ``difference_db``, the level minus the reference variant's."""
+    variant) also ``difference_db``, the level minus the reference variant's. With ``totals``
+    (variant -> total_swl.nc, :mod:`rollnoise.total`) a column ``source``: ``wheel`` for the
+    rows of the swl datasets, and the rail, sleeper and total rows of each variant's total
+    (its wheels that ``swls`` compares)."""
     frames = []
     for (variant, wheel), ds in swls.items():
         df = ds["lwa"].to_dataframe(name="lwa_db").reset_index()
@@ -399,8 +426,23 @@ def compare_swl(swls: Mapping[tuple[str, str], xr.Dataset],
         df.insert(0, "wheel", wheel)
         df.insert(0, "variant", variant)
         frames.append(df)
+    keys = ["wheel", "model", "speed_kmh"]
+    if totals is not None:
+        for df in frames:
+            df["source"] = "wheel"
+        compared = {(v, w) for v, w in swls}
+        for variant, ds in totals.items():
+            df = ds["lwa"].sel(source=list(TOTAL_SOURCES)).to_dataframe(
+                name="lwa_db").reset_index()
+            df.insert(0, "variant", variant)
+            df = df[[(v, w) in compared for v, w in zip(df["variant"], df["wheel"],
+                                                        strict=True)]]
+            frames.append(df[["variant", "wheel", "model", "speed_kmh", "source", "lwa_db"]])
+        keys.append("source")
     table = pd.concat(frames, ignore_index=True)
-    return _with_difference(table, "lwa_db", reference, ["wheel", "model", "speed_kmh"])
+    if totals is not None:
+        table = table[["variant", "wheel", "source", "model", "speed_kmh", "lwa_db"]]
+    return _with_difference(table, "lwa_db", reference, keys)
 
 
 #: train speeds (km/h) of the band comparison of a study (paper Figs 9-10 use 80-350 km/h)

@@ -6,6 +6,7 @@ from rollnoise.codedeps import script_files
 from rollnoise.config import (check_config, own_radiation, radiation_wheel,
                               rigid_body_mesh_wheel)
 from rollnoise.slices import SLICES
+from rollnoise.rail_radiation import check_rail_radiation
 from rollnoise.stage_checks import check_track_stage_config
 
 SRC = "src/rollnoise"
@@ -16,6 +17,7 @@ FIGURES = config["figures"]  # the wheels and speeds of the single-wheel figures
 CONFIG_SOURCE = str(CONFIG_SOURCES)  # CONFIG_SOURCES (Snakefile): the merged config files
 check_config(config, source=CONFIG_SOURCES)
 check_track_stage_config(config, source=CONFIG_SOURCE)
+check_rail_radiation(config, source=CONFIG_SOURCES.where(["rail_radiation"]))
 
 
 # every wildcard of the workflow: one path component each (keeps the rules unambiguous)
@@ -74,6 +76,7 @@ def all_outputs():
     out += campbell_outputs()  # workflow/rules/campbell.smk
     out += mobility_outputs()  # workflow/rules/mobility.smk
     out += response_outputs()  # workflow/rules/response.smk
+    out += total_outputs()     # workflow/rules/total.smk
     out += [
         f"{RESULTS}/track.nc",
         f"{RESULTS}/contact_filter.nc",
@@ -83,6 +86,8 @@ def all_outputs():
         f"{RESULTS}/figures/track_decay_rate.png",
         f"{RESULTS}/figures/contact_filter.png",
         f"{RESULTS}/figures/roughness.png",
+        f"{RESULTS}/rail_radiation.nc",
+        f"{RESULTS}/figures/rail_radiation_efficiency.png",
     ]
     return out
 
@@ -137,6 +142,12 @@ def contact_filter_table(w):
     return {"table": table} if table else {}
 
 
+# Helpers of the rail radiation stage (rules in workflow/rules/rail_radiation.smk)
+def rail_profile_file(w):
+    """The rail profile CSV of the job's config (an input: editing it reruns the rail BEM)."""
+    return job_config(w).get("rail_radiation", {}).get("profile", "config/rails/60E1.csv")
+
+
 # Helpers of the response stage (rules in workflow/rules/response.smk)
 def speeds_present(wanted):
     """The speeds of ``wanted`` that the study computes (figures skip the others)."""
@@ -182,6 +193,30 @@ def response_outputs():
             f"{RESULTS}/figures/contact_forces_{speed_label(FIGURES['speed_kmh'])}.png"]
     out += [f"{RESULTS}/figures/{name}.png" for name in SWL_FIGURES]
     return out
+
+
+
+# Helpers of the total-noise stage (rules in workflow/rules/total.smk)
+def total_wheels(w):
+    """The wheels in the job's total_swl.nc: every study wheel (a study variant: those its
+    comparison keeps, rollnoise.studies.StudyPlan.total_wheels)."""
+    return PLAN.total_wheels(getattr(w, "study", None), getattr(w, "variant", None), WHEELS)
+
+
+def total_inputs(w):
+    """swl.nc and the responses at every speed of each wheel of the job's total (the main
+    study's files where a variant changes nothing they depend on)."""
+    speeds = job_config(w)["study"]["speeds_kmh"]
+    wheels = total_wheels(w)
+    return {"swl": [stage_file("swl", w, wheel) for wheel in wheels],
+            "responses": [stage_file("response", w, wheel, speed_label(v))
+                          for wheel in wheels for v in speeds]}
+
+
+def total_outputs():
+    """Final outputs of the total-noise stage for all_outputs()."""
+    return [f"{RESULTS}/total_swl.nc", f"{RESULTS}/figures/total_lwa_difference_vs_speed.png"] \
+        + [f"{RESULTS}/figures/total_swl_spectra_{wheel}.png" for wheel in WHEELS]
 
 
 include: "common_studies.smk"

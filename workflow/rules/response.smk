@@ -113,6 +113,7 @@ rule figure_contact_forces:
 rule results_report:
     input:
         swl=f"{RESULTS}/swl.nc",
+        total=f"{RESULTS}/total_swl.nc",
         code=code_of("scripts/results_report.py"),
     output:
         f"{RESULTS}/results.md",

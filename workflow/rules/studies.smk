@@ -61,12 +61,23 @@ use rule swl as study_swl with:
     log: study_log("swl")
     benchmark: study_benchmark("swl")
 
+use rule rail_radiation as study_rail_radiation with:
+    output: study_output("rail_radiation")
+    log: study_log("rail_radiation")
+
+use rule total_swl as study_total_swl with:
+    output: study_output("total_swl")
+    log: study_log("total_swl")
+    benchmark: study_benchmark("total_swl")
+
 rule study_table:
     input:
         datasets=lambda w: [f for _, _, f in study_comparison(w.study)],
+        totals=lambda w: [f for _, f in PLAN.totals(w.study)],
         code=code_of("scripts/study_table.py"),
     params:
         entries=lambda w: [[v, wh] for v, wh, _ in study_comparison(w.study)],
+        total_variants=lambda w: [v for v, _ in PLAN.totals(w.study)],
         study=lambda w: study_info(w.study),
     output: f"{RESULTS}/studies/{{study}}/comparison.csv"
     log: "logs/studies/{study}/study_table.log"

@@ -154,7 +154,7 @@ properties:
       rail properties per unit length, pad and ballast per support (sleeper) spacing
     required: [support_spacing, sleeper_mass, rail_mass_per_length, rail_shear_stiffness,
                rail_shear_coefficient, rail_loss_factor, pad_loss_factor, cross_factor,
-               vertical, lateral]
+               vertical, lateral, sleeper_radiation]
     properties:
       support_spacing: {$ref: "#/$defs/positive", description: "sleeper spacing d (m)"}
       sleeper_mass: {$ref: "#/$defs/positive", description: "half-sleeper mass M_s (kg)"}
@@ -170,6 +170,16 @@ properties:
         description: "c in the cross mobility Y_vl = c*sqrt(Y_v*Y_l) (1); model assumption"
       vertical: {$ref: "#/$defs/track_direction", description: vertical bending and support}
       lateral: {$ref: "#/$defs/track_direction", description: lateral bending and support}
+      sleeper_radiation:
+        type: object
+        additionalProperties: false
+        description: >-
+          the sleepers' radiating top face per rail (a baffled rectangular piston; total
+          rolling noise only); model assumption
+        required: [length, width]
+        properties:
+          length: {$ref: "#/$defs/positive", description: "radiating length of the (half) sleeper per rail, across the track (m)"}
+          width: {$ref: "#/$defs/positive", description: "radiating width of the sleeper, along the track (m)"}
   contact:
     type: object
     additionalProperties: false
@@ -240,3 +250,22 @@ properties:
       sound_speed: {$ref: "#/$defs/positive", default: 343.0, description: "c0 (m/s)"}
       elements_per_wavelength: {type: number, minimum: 2, default: 6, description: "BEM boundary elements per acoustic wavelength at each frequency (mesh edges are the coarsest)"}
       efficiencies_from: {type: object, additionalProperties: {type: string}, default: {}, description: "wheel -> wheel whose radiation.nc (sigma_r,n, sigma_z,n) eq. (36) uses for it; the paper uses the single wheel's efficiencies for the full wheelset (section 5.2)"}
+  rail_radiation:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: rail radiation efficiency from a 2.5-D boundary-element model of the rail section (rule rail_radiation)
+    properties:
+      profile: {type: string, default: config/rails/60E1.csv, description: "CSV of the rail section: one row per vertex y_m,z_m,tag (m; y lateral, z upward), the tag naming the edge to the next vertex"}
+      radiating_tags: {type: array, minItems: 1, uniqueItems: true, items: {type: string}, default: [head, web, foot, foot_underside], description: "profile tags whose surface moves with the rail section; other edges are held still (v_n = 0)"}
+      elements_per_wavelength: {type: number, minimum: 2, default: 6, description: "boundary elements per acoustic wavelength at each frequency (1)"}
+      max_element_length: {$ref: "#/$defs/positive", default: 0.01, description: "longest boundary element (m), the geometric resolution at low frequency"}
+      wavenumber_ratios:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0}
+        default: [0.0, 0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 0.99, 1.01, 1.2, 1.5, 2.0]
+        description: "table of beta = k_x/k (structural over acoustic wavenumber) at which sigma is computed; 0 is always added; values above 1 radiate nothing"
+      ground_distance: {type: ["number", "null"], exclusiveMinimum: 0, default: null, description: "rigid ground plane this far below the rail foot (m) for radiation_efficiency; null: free field"}
+      comparison_ground_distance: {$ref: "#/$defs/positive", default: 0.05, description: "ground plane distance below the rail foot (m) of the comparison curves when ground_distance is null"}

@@ -1,5 +1,5 @@
-"""Rules figure_track_mobility, figure_track_decay, figure_contact_filter, figure_roughness
-(rollnoise.plots.track)."""
+"""Rules figure_track_mobility, figure_track_decay, figure_contact_filter, figure_roughness,
+figure_rail_radiation (rollnoise.plots.track)."""
 
 from rollnoise import datasets
 from rollnoise.plots import track as plots_track
@@ -11,6 +11,8 @@ if sm.rule == "figure_track_mobility":
     fig = plots_track.plot_track_mobility(datasets.read(sm.input.track))
 elif sm.rule == "figure_track_decay":
     fig = plots_track.plot_decay_rate(datasets.read(sm.input.track))
+elif sm.rule == "figure_rail_radiation":
+    fig = plots_track.plot_rail_radiation_efficiency(datasets.read(sm.input.rail_radiation))
 elif sm.rule == "figure_contact_filter":
     fig = plots_track.plot_contact_filter(datasets.read(sm.input.contact_filter))
 else:

@@ -1,0 +1,51 @@
+# Total rolling noise of one wheel–rail contact: the wheel's sound power (swl.nc) plus the
+# rail's (the responses' rail velocities, rail_radiation.nc) and the sleepers' (baffled
+# piston) -> total_swl.nc and its figures. Library: rollnoise.total, rollnoise.plots.total.
+
+
+rule total_swl:
+    input:
+        unpack(total_inputs),
+        rail_radiation=stage_input("rail_radiation"),
+        code=code_of("scripts/total_swl.py"),
+    output:
+        f"{RESULTS}/total_swl.nc",
+    params:
+        wheels=total_wheels,
+        config_slice=stage_slice("total_swl"),
+    log:
+        "logs/total_swl.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/total_swl.tsv"
+    script:
+        "../scripts/total_swl.py"
+
+
+rule figure_total_spectra:
+    input:
+        total=f"{RESULTS}/total_swl.nc",
+        code=code_of("scripts/figure_total.py"),
+    output:
+        report(f"{RESULTS}/figures/total_swl_spectra_{{wheel}}.png",
+               category="Total rolling noise", caption="../report/total_noise.rst"),
+    log:
+        "logs/figures/total_swl_spectra_{wheel}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_total/spectra_{{wheel}}.tsv"
+    script:
+        "../scripts/figure_total.py"
+
+
+rule figure_total_difference:
+    input:
+        total=f"{RESULTS}/total_swl.nc",
+        code=code_of("scripts/figure_total.py"),
+    output:
+        report(f"{RESULTS}/figures/total_lwa_difference_vs_speed.png",
+               category="Total rolling noise", caption="../report/total_noise.rst"),
+    log:
+        "logs/figures/total_lwa_difference_vs_speed.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/figure_total/difference.tsv"
+    script:
+        "../scripts/figure_total.py"
