@@ -233,14 +233,16 @@ def test_a_variant_recomputes_the_stages_whose_slice_it_changes():
     def recomputed(study, variant):
         return {stage for stage in studies.STUDY_STAGES
                 if plan.touches(study, variant, stage, None if stage in
-                                ("track", "roughness", "contact_filter") else wheel)}
+                                ("track", "roughness", "contact_filter", "rail_radiation",
+                                 "total_swl") else wheel)}
 
-    assert recomputed("pad_stiffness", "soft") == {"track", "response", "swl"}
+    assert recomputed("pad_stiffness", "soft") == {"track", "response", "swl", "total_swl"}
     assert recomputed("web_thickness", "thin") == {"profile", "mesh", "matrices", "modes",
-                                                    "rigid_body", "radiation", "response", "swl"}
+                                                    "rigid_body", "radiation", "response", "swl",
+                                                    "total_swl"}
     assert recomputed("web_thickness", "base") == set()           # equals the main study
     # the radiation model is no BEM value: the modal variant reuses the main radiation.nc
-    assert recomputed("radiation_model", "modal") == {"response", "swl"}
+    assert recomputed("radiation_model", "modal") == {"response", "swl", "total_swl"}
     assert plan.path("radiation", "radiation_model", "modal", wheel) == \
         f"results/{wheel}/radiation.nc"
     assert plan.path("modes", "web_thickness", "thin", wheel) == \
