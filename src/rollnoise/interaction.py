@@ -779,13 +779,6 @@ def _contact_terms(mob: xr.Dataset, model: str):
     return poles[keep], residues[keep].reshape(-1, 2, 2)
 
 
-def _wheel_contact_mobility(s, poles, residues, inv_mass):
-    """Y_w(s) (…, 2, 2) at complex s (rad/s)."""
-    s = np.asarray(s, dtype=complex)
-    y = ((s[:, None] / (s[:, None] - poles[None, :])) @ residues.reshape(-1, 4)).reshape(-1, 2, 2)
-    return y + inv_mass[None] / s[:, None, None]
-
-
 def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upper: float,
                   window: float = 2.0 ** (1.0 / 3.0), newton: int = 4) -> np.ndarray:
     """Poles (rad/s) of the wheel coupled to rail and contact in [lower, upper] (Hz): the
