@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from rollnoise.config import ConfigError, ConfigSources, check_config, validate_config
+from rollnoise.config import ConfigError, ConfigSources, check_config, load_yaml, validate_config
 from workflow_helpers import ROOT, TINY, copy_repo, snakemake
 
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -167,3 +167,27 @@ def test_missing_file_stops_even_with_old_results(tiny_study, name):
     lines = [line for line in text.splitlines() if key in line]
     assert len(lines) == 1 and lines[0].startswith(f"{bad.name}: ") and allowed in lines[0], text
     assert "Building DAG" not in text and "rule " not in text, text
+
+
+def test_load_yaml_reads_a_changed_file_again_and_returns_independent_copies(tmp_path):
+    """The parsed-file cache is keyed by modification time and size: an edited file is parsed
+    again, and a caller that changes its mapping does not change the next caller's."""
+    path = tmp_path / "profile.yaml"
+    path.write_text("kind: straight_web\nradius: [0.46, 0.44]\n")
+    first = load_yaml(path)
+    first["radius"].append(0.1)
+    assert load_yaml(path) == {"kind": "straight_web", "radius": [0.46, 0.44]}
+    path.write_text("kind: wheelset\nradius: [0.5]\n")
+    assert load_yaml(path) == {"kind": "wheelset", "radius": [0.5]}
+
+
+@pytest.mark.parametrize("text, needle", [("kind: [unclosed\n", "not valid YAML"),
+                                          ("- a list\n", "expected a mapping")])
+def test_load_yaml_errors_name_the_file(tmp_path, text, needle):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=needle) as info:
+        load_yaml(path)
+    assert str(path) in str(info.value)
+    with pytest.raises(ConfigError, match="file not found"):
+        load_yaml(tmp_path / "missing.yaml")

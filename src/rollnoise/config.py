@@ -7,12 +7,17 @@ sentence naming the file, the key and the fix, before any job starts.
 
 from __future__ import annotations
 
+import copy
+import functools
 import os
 import re
 from collections.abc import Mapping
 from pathlib import Path
 
 import yaml
+
+#: libyaml's parser where PyYAML was built with it (same documents, ~10x faster than Python's)
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 MODELS = (
     "nonrotating",
@@ -27,18 +32,34 @@ class ConfigError(ValueError):
     """A configuration value is invalid; the message names file, key and fix."""
 
 
+def safe_load(text: str):
+    """``yaml.safe_load`` with libyaml's parser when available."""
+    return yaml.load(text, Loader=_SAFE_LOADER)
+
+
 def load_yaml(path: str | os.PathLike) -> dict:
-    """Read a YAML mapping, with an error naming the file if it is not one."""
+    """Read a YAML mapping, with an error naming the file if it is not one.
+
+    Snakemake evaluates the rules' input and params functions for every job, and several of
+    them read the wheel profiles and the schema: the parsed file is kept per (path,
+    modification time, size), so a file is parsed once per version, and each caller gets its
+    own copy."""
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        stat = path.stat()
+        data = _parsed_yaml(str(path.resolve()), stat.st_mtime_ns, stat.st_size)
     except FileNotFoundError:
         raise ConfigError(f"{path}: file not found") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML ({exc})") from None
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping of keys at the top level")
-    return data
+    return copy.deepcopy(data)
+
+
+@functools.lru_cache(maxsize=256)
+def _parsed_yaml(path: str, mtime_ns: int, size: int):
+    return safe_load(Path(path).read_text())
 
 
 def _source(source, parts) -> str:
@@ -266,7 +287,7 @@ class ConfigSources:
         self.data = {}
         for f in self.files:
             try:
-                self.data[f] = yaml.safe_load(Path(f).read_text()) or {}
+                self.data[f] = safe_load(Path(f).read_text()) or {}
             except (OSError, yaml.YAMLError):
                 self.data[f] = {}
         self.overrides = dict(overrides or {})

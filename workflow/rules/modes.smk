@@ -13,6 +13,10 @@ rule modes:
     log:
         "logs/modes/{wheel}.log",
     threads: 2  # harmonics are solved in parallel processes (modes.modal_basis workers)
+    # a two-core job waits for two free cores: without priority the one-core jobs that become
+    # ready meanwhile (responses of another wheel) keep one core busy and hold it back, then
+    # its radiation and responses, while another one-core job runs alone
+    priority: 10
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
     script:

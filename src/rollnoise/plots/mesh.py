@@ -46,7 +46,9 @@ def plot_mesh(mesh: xr.Dataset) -> Figure:
     ax.set_title(f"{mesh.attrs['name']}\n{conn.shape[0]} {mesh.attrs['element_type']} "
                  f"elements, {len(r)} nodes, edges <= {1e3 * float(mesh.attrs['max_size']):g} mm",
                  fontsize="medium")
-    ax.legend(loc="best", fontsize="small", ncols=2)
+    # below the axes: placing it at "best" inside them tests every element path (13 s of the
+    # wheelset's 5909 elements)
+    fig.legend(loc="outside lower center", fontsize="small", ncols=4)
     return fig
 
 
