@@ -10,7 +10,9 @@ uncommitted changes are not measured: a warning says so) and `snakemake --cores 
 (.snakemake/log/*.snakemake.log: the start stamp of each job and its "Finished jobid" stamp,
 1 s resolution, covering cached rules that may not declare `benchmark:`); peak memory from the
 `benchmark:` TSV files where rules declare them (max_rss, MB). Prints the total, the five most
-expensive rules (summed over their jobs) and the largest peak RSS. Not part of `make bench`
+expensive rules (summed over their jobs), what the response jobs spend before they compute
+(start-up CPU: interpreter, Snakemake's preamble, imports; reading) against computing and
+writing (their log lines), and the largest peak RSS. Not part of `make bench`
 (it takes minutes).
 """
 
@@ -53,6 +55,23 @@ def job_times(log: Path) -> list[tuple[str, float]]:
             if job in started:
                 out.append((rules[job], (stamp - started[job]).total_seconds()))
     return out
+
+
+RESPONSE_LOG = re.compile(r"start-up ([\d.]+) s CPU; read ([\d.]+) s, mobility ([\d.]+) s, "
+                          r"response ([\d.]+) s, written ([\d.]+) s")
+RESPONSE_PARTS = ("start-up (CPU)", "read", "wheel models", "response", "write")
+
+
+def response_parts(workdir: Path) -> tuple[int, list[float]]:
+    """(jobs, summed seconds per part of RESPONSE_PARTS) from the response jobs' own log lines
+    (logs/response/*.log): the CPU spent before the script's first line (interpreter,
+    Snakemake's preamble, imports), then the wall time of each step."""
+    sums, jobs = [0.0] * len(RESPONSE_PARTS), 0
+    for path in (workdir / "logs" / "response").glob("*.log"):
+        if match := RESPONSE_LOG.search(path.read_text()):
+            jobs += 1
+            sums = [a + float(b) for a, b in zip(sums, match.groups(), strict=True)]
+    return jobs, sums
 
 
 def peak_rss(workdir: Path) -> list[tuple[float, str]]:
@@ -111,6 +130,13 @@ def main() -> int:
     print("five most expensive rules (job wall time summed over jobs, Snakemake log):")
     for rule, times in ranked[:5]:
         print(f"  {rule:40s} {sum(times):8.0f} s  ({len(times)} jobs, longest {max(times):.0f} s)")
+    count, parts = response_parts(clone)
+    if count:
+        summed = sum(per_rule.get("response", []))
+        print(f"response jobs ({count}), summed: " + ", ".join(
+            f"{name} {value:.0f} s" for name, value in zip(RESPONSE_PARTS, parts, strict=True))
+            + f"; the rest of their {summed:.0f} s in Snakemake's log ({summed - sum(parts):.0f}"
+            " s) is process launch and exit, waiting for a core and the log's 1 s resolution")
     rss = peak_rss(clone)
     if rss:
         print(f"largest peak RSS among rules with benchmark files: {rss[0][0]:.0f} MB "

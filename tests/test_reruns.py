@@ -29,7 +29,7 @@ WHEEL_STAGES = {"mesh", "matrices", "modes", "campbell", "mobility"}
 # (wheel + rail + sleepers) and the results summary
 SWL_AGGREGATES = {"swl", "swl_study", "total_swl", "results_report"}
 # the total rolling noise and its figures: downstream of the rail BEM and of the wheel's SWL
-TOTALS = {"total_swl", "figure_total_spectra", "figure_total_difference"}
+TOTALS = {"total_swl", "figure_total"}
 
 
 @pytest.fixture(scope="module")

@@ -50,6 +50,13 @@ def script_logger(snakemake) -> logging.Logger:
     return job_logger(snakemake.log[0], name, capture_warnings=True, mode="w")
 
 
+def cpu_seconds() -> float:
+    """CPU time (user + system) this process has used so far, s. Read first thing in a script,
+    it is the job's start-up: the interpreter, Snakemake's script preamble and the imports."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def peak_memory_mb() -> float:
     """Peak resident memory of this process, MB (ru_maxrss: kB on Linux, bytes on macOS)."""
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss

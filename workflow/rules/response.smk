@@ -63,18 +63,17 @@ SWL_FIGURES = ["fig06_swl_spectra", "fig07_swl_difference_bands",
 
 
 rule figure_swl:
+    # one job draws them all: each figure job would pay ~2 s of imports for ~0.5 s of drawing
     input:
         swl=f"{RESULTS}/swl.nc",
         code=code_of("scripts/figure_swl.py"),
     output:
-        report(f"{RESULTS}/figures/{{figure}}.png", category="Sound power",
-               caption="../report/sound_power.rst"),
-    wildcard_constraints:
-        figure="|".join(SWL_FIGURES),
+        [report(f"{RESULTS}/figures/{name}.png", category="Sound power",
+                caption="../report/sound_power.rst") for name in SWL_FIGURES],
     log:
-        "logs/figures/{figure}.log",
+        "logs/figures/swl.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figure_swl/{{figure}}.tsv"
+        f"{RESULTS}/benchmarks/figure_swl.tsv"
     script:
         "../scripts/figure_swl.py"
 

@@ -21,31 +21,22 @@ rule total_swl:
         "../scripts/total_swl.py"
 
 
-rule figure_total_spectra:
+rule figure_total:
+    # one job draws them all (each figure job would pay ~2 s of imports)
     input:
         total=f"{RESULTS}/total_swl.nc",
         code=code_of("scripts/figure_total.py"),
     output:
-        report(f"{RESULTS}/figures/total_swl_spectra_{{wheel}}.png",
-               category="Total rolling noise", caption="../report/total_noise.rst"),
+        spectra=[report(f"{RESULTS}/figures/total_swl_spectra_{wheel}.png",
+                        category="Total rolling noise", caption="../report/total_noise.rst")
+                 for wheel in WHEELS],
+        difference=report(f"{RESULTS}/figures/total_lwa_difference_vs_speed.png",
+                          category="Total rolling noise", caption="../report/total_noise.rst"),
+    params:
+        wheels=WHEELS,
     log:
-        "logs/figures/total_swl_spectra_{wheel}.log",
+        "logs/figures/total.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figure_total/spectra_{{wheel}}.tsv"
-    script:
-        "../scripts/figure_total.py"
-
-
-rule figure_total_difference:
-    input:
-        total=f"{RESULTS}/total_swl.nc",
-        code=code_of("scripts/figure_total.py"),
-    output:
-        report(f"{RESULTS}/figures/total_lwa_difference_vs_speed.png",
-               category="Total rolling noise", caption="../report/total_noise.rst"),
-    log:
-        "logs/figures/total_lwa_difference_vs_speed.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/figure_total/difference.tsv"
+        f"{RESULTS}/benchmarks/figure_total.tsv"
     script:
         "../scripts/figure_total.py"

@@ -7,10 +7,9 @@ from rollnoise.progress import script_logger
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 log = script_logger(sm)
-name = Path(sm.output[0]).stem
 if sm.rule == "figure_swl":
     study = datasets.read(sm.input.swl)
-    fig = {
+    plot = {
         "fig06_swl_spectra": plots_swl.plot_swl_spectra,
         "fig07_swl_difference_bands": plots_swl.plot_swl_difference_bands,
         "fig08_overall_difference_vs_speed": plots_swl.plot_overall_difference_vs_speed,
@@ -18,12 +17,14 @@ if sm.rule == "figure_swl":
         "fig10_wheel_vs_wheelset_overall": plots_swl.plot_wheel_vs_wheelset_overall,
         "fig12_frames_overall": plots_swl.plot_frames_overall,
         "swl_per_harmonic_350": plots_swl.plot_swl_per_harmonic,
-    }[name](study)
+    }
+    figures = {path: plot[Path(path).stem](study) for path in sm.output}
 else:
     responses = {float(r.attrs["speed_kmh"]): r for r in map(datasets.read, sm.input.responses)}
     if sm.rule == "figure_frames_velocity":
-        fig = plots_swl.plot_frames_velocity(responses)
+        figures = {sm.output[0]: plots_swl.plot_frames_velocity(responses)}
     else:
-        fig = plots_swl.plot_contact_forces(next(iter(responses.values())))
-fig.savefig(sm.output[0], dpi=150)
-log.info(f"wrote {sm.output[0]}")
+        figures = {sm.output[0]: plots_swl.plot_contact_forces(next(iter(responses.values())))}
+for path, fig in figures.items():
+    fig.savefig(path, dpi=150)
+    log.info(f"wrote {path}")

@@ -10,8 +10,9 @@ os.environ["OMP_NUM_THREADS"] = "1"
 import time
 
 from rollnoise import datasets, interaction, mobility
-from rollnoise.progress import script_logger
+from rollnoise.progress import cpu_seconds, script_logger
 
+startup = cpu_seconds()  # interpreter, Snakemake's preamble and the imports above
 sm = snakemake
 start = time.perf_counter()
 params = sm.params.config_slice
@@ -38,5 +39,6 @@ script_logger(sm).info(
     f"{sm.wildcards.wheel} {speed:g} km/h: {ds.sizes['model']} models, "
     f"{mob.sizes['n']} harmonics, {mob.sizes['pole']} poles; frequency rule "
     f"{ds.attrs['frequency_rule']}, {ds.attrs['frequency_nodes']} nodes; "
-    f"read {loaded - start:.2f} s, mobility {modelled - loaded:.2f} s, "
-    f"response {computed - modelled:.2f} s, written {time.perf_counter() - computed:.2f} s")
+    f"start-up {startup:.2f} s CPU; read {loaded - start:.2f} s, "
+    f"mobility {modelled - loaded:.2f} s, response {computed - modelled:.2f} s, "
+    f"written {time.perf_counter() - computed:.2f} s")
