@@ -301,6 +301,81 @@ def test_contact_filter_2d_is_deterministic():
     assert not np.array_equal(np.nan_to_num(one.filter), np.nan_to_num(other.filter))
 
 
+def test_contact_filter_2d_does_not_depend_on_the_number_of_workers():
+    """Realisations of two grids in two forked processes: every estimate and diagnostic bit
+    for bit that of one process (the sums run in realisation order)."""
+    h = hertz()
+    levels = [dprs.Level(4e-5, 0.0064), dprs.Level(2.5e-4, 0.25)]
+    wl = ROUGH
+    serial, parallel = (dprs.dprs_2d_filter(
+        h.a, h.b, h.approach, h.load, wl.wavelength_lower.values, wl.wavelength_upper.values,
+        wl.mean_square.values, levels, 3, D2["coherence_decay"], D2["seed"], workers=workers)
+        for workers in (1, 2))
+    for name in ("filter", "level", "level_filter", "running", "standard_error_db",
+                 "iterations", "contact_fraction", "springs"):
+        np.testing.assert_array_equal(getattr(serial, name), getattr(parallel, name), name)
+
+
+def exact_wheel_position(field, bed, line_offset):
+    """w solving Σ_s max(c_s − w, 0) = P/k at every position, by sorting the c_s (independent
+    of the Newton solve): with the m highest springs in contact, w = (Σ_{top m} c − P/k)/m, and
+    the right m is the one for which exactly those m lie above w."""
+    points = field.shape[0]
+    c = field[(np.arange(points)[:, None] + bed.ix) % points, bed.iy + line_offset] - bed.gap
+    c = -np.sort(-c, axis=1)
+    w = (np.cumsum(c, axis=1) - bed.load / bed.stiffness) / np.arange(1, c.shape[1] + 1)
+    below = np.concatenate([c[:, 1:], np.full((points, 1), -np.inf)], axis=1)
+    right = (w < c) & (w >= below)
+    assert np.all(right.sum(axis=1) == 1)
+    return w[right], c
+
+
+def test_contact_filter_rolling_solve_equals_sorted_exact_solution():
+    """The Newton solve, which iterates only on the rim of the contact and takes the springs
+    that cannot separate as a chord sum, equals the exact constant-load solution over every
+    spring of the bed; those springs are indeed compressed at every position."""
+    h = hertz()
+    spacing, lines = 1e-4, np.arange(-80, 81) * 1e-4
+    wl = ROUGH
+    k_lo, k_hi = 2 * np.pi / wl.wavelength_upper.values, 2 * np.pi / wl.wavelength_lower.values
+    field = dprs.synthesise_roughness(
+        np.random.default_rng(11), 256, spacing, lines,
+        lambda k: dprs.band_density(k, k_lo, k_hi, 4 * wl.mean_square.values), 0.5)
+    bed = dprs.winkler_bed(h.a, h.b, h.approach, h.load, spacing, 0.5 * h.approach)
+    solved = dprs.rolling_equivalent_roughness(field, bed, 80, chunk_elements=20_000)
+    exact, _ = exact_wheel_position(field, bed, 80)
+    np.testing.assert_allclose(solved.equivalent - h.approach, exact, rtol=0,
+                               atol=1e-12 * h.approach)
+    assert solved.contact_fraction < 0.99            # springs do separate at the rim
+    sure = dprs.sure_contact(bed, dprs.height_range(field, bed, 80))
+    assert 0.5 < sure.sum() / bed.nominal.sum() < 0.95
+    c = field[(np.arange(256)[:, None] + bed.ix[sure]) % 256, bed.iy[sure] + 80]
+    assert np.all(c - bed.gap[sure] > exact[:, None])
+    np.testing.assert_allclose(dprs.chord_sum(field, bed.ix[sure], bed.iy[sure], 80),
+                               c.sum(axis=1), rtol=1e-12, atol=1e-12 * np.abs(c).max())
+
+
+def test_contact_filter_linear_limit_closed_form_equals_spring_sum():
+    """Small-roughness limit of the bed: the chords' closed-form transforms and the recursion
+    over the lines' coherence equal the double sum over springs and lines, also where
+    k·spacing is a multiple of 2π."""
+    h = hertz()
+    bed = dprs.winkler_bed(h.a, h.b, h.approach, h.load, 2.5e-4)
+    k = np.concatenate([2 * np.pi / np.geomspace(1e-3, 16, 40),
+                        2 * np.pi * np.array([1, 2]) / bed.spacing])
+    nominal = bed.nominal
+    x, iy = bed.x[nominal], bed.iy[nominal]
+    ids = np.unique(iy)
+    phase = np.exp(1j * k[:, None] * x[None, :]) / x.size
+    w = np.stack([phase[:, iy == j].sum(axis=1) for j in ids], axis=1)
+    y = ids * bed.spacing
+    for decay in (0.0, 0.5):
+        gamma = np.exp(-decay * k[:, None, None] * np.abs(y[:, None] - y[None, :])[None])
+        reference = np.einsum("kj,kl,kjl->k", w, w.conj(), gamma).real
+        np.testing.assert_allclose(dprs.linear_filter(k, bed, decay), reference, rtol=1e-9,
+                                   atol=1e-15)
+
+
 def _small_params(**filter_changes):
     params = copy.deepcopy(CONTACT)
     params["filter"]["dprs_2d"].update(realisations=1, levels=[

@@ -277,17 +277,19 @@ def _db(values):
 
 
 def dprs_2d_band_filter(hertz: HertzContact, wl: Mapping, mean_square, params: Mapping,
-                        samples: int = 64, progress: Callable[[str], None] | None = None):
-    """2-D nonlinear DPRS per band (:func:`dprs.dprs_2d_filter`) for the bands its grids
-    cover, the small-roughness limit of the same bed and coherence for longer bands, and that
-    limit for every band (the nonlinearity's reference). Returns (filter, linear, result)."""
+                        samples: int = 64, progress: Callable[[str], None] | None = None,
+                        workers: int = 1):
+    """2-D nonlinear DPRS per band (:func:`dprs.dprs_2d_filter`, its realisations in
+    ``workers`` processes) for the bands its grids cover, the small-roughness limit of the same
+    bed and coherence for longer bands, and that limit for every band (the nonlinearity's
+    reference). Returns (filter, linear, result)."""
     levels = dprs.levels_from_config(params["levels"])
     decay = float(params["coherence_decay"])
     result = dprs.dprs_2d_filter(
         hertz.a, hertz.b, hertz.approach, hertz.load, wl["lower"], wl["upper"], mean_square,
         levels, int(params["realisations"]), decay, int(params["seed"]),
         float(params.get("points_per_wavelength", 4.0)),
-        float(params.get("cycles_per_record", 8.0)), progress)
+        float(params.get("cycles_per_record", 8.0)), progress, workers=workers)
     linear = np.empty(wl["lower"].size)
     # each band's linear limit on the bed of the level that covers it (longer bands: coarsest)
     coarsest = int(np.argmax([lv.spacing for lv in levels]))
@@ -309,11 +311,13 @@ def dprs_2d_band_filter(hertz: HertzContact, wl: Mapping, mean_square, params: M
 def contact_filter_dataset(params: Mapping, material: Mapping, roughness_ds: xr.Dataset,
                            source: str = "config", root: str | Path = ".",
                            progress: Callable[[str], None] | None = None,
-                           timings: dict | None = None) -> xr.Dataset:
+                           timings: dict | None = None, workers: int = 1) -> xr.Dataset:
     """Contact filters of every method per wavelength band of ``roughness.nc`` (dB), as a Dataset.
 
     ``timings``, if given, receives the seconds spent (keys ``linear``, ``dprs_2d``,
-    ``dprs_2d_level{i}``); they are not stored, so a rerun writes a bit-identical dataset.
+    ``dprs_2d_level{i}``: the sum of the level's realisation times); they are not stored, so a
+    rerun writes a bit-identical dataset. ``workers`` processes share the 2-D DPRS
+    realisations; the dataset does not depend on their number.
 
     ``params`` is config ``contact``; the bands and, for ``dprs_2d``, the band mean squares
     (the filter is nonlinear: it depends on the roughness amplitude) come from ``roughness_ds``.
@@ -340,7 +344,7 @@ def contact_filter_dataset(params: Mapping, material: Mapping, roughness_ds: xr.
     start = time.perf_counter()
     d2 = filt["dprs_2d"]
     two_d, two_d_linear, result = dprs_2d_band_filter(
-        hertz, wl, roughness_ds["mean_square"].values, d2, samples, progress)
+        hertz, wl, roughness_ds["mean_square"].values, d2, samples, progress, workers)
     timings["dprs_2d"] = time.perf_counter() - start
 
     cnossos = np.array([CNOSSOS_A3_FILTER.get(float(np.round(n, 6)), np.nan)

@@ -29,6 +29,7 @@ rule contact_filter:
         f"{RESULTS}/contact_filter.nc",
     log:
         "logs/contact_filter.log",
+    threads: 2  # the 2-D DPRS realisations run in parallel processes (dprs_2d_filter workers)
     # no benchmark directive: Snakemake forbids it on cached rules; the log records time and memory
     cache: True
     script:
