@@ -1,21 +1,26 @@
-"""Timing of the radiation stage for one wheel (budget 5 min on 2 cores): all σ_r,n, σ_z,n and
-modal R_n for n = 0..10 at the one-third-octave centres 10 Hz–10 kHz.
+"""CPU time of the wheel BEM (rule radiation) for one wheel: all σ_r,n, σ_z,n and modal R_n for
+n = 0..10 at the one-third-octave centres 10 Hz–10 kHz, per frequency and in total.
 
-Modes come from ``rollnoise.modes`` when it is available, else smooth synthetic shapes with the
-same number of modes (12 per n, as the straight-web wheel below 15 kHz) so the cost is the same.
+Two measurements in one run: (1) every frequency solved in this process, in the rule's boundary
+groups (one boundary and CHIEF set per refinement level), printing the CPU time of each group's
+set-up and of each frequency; (2) the rule's driver ``wheel_radiation`` with ``workers``
+processes, printing its wall time, its CPU time (this process plus its finished workers) and
+the peak RSS of a worker. CPU times are the measure on a shared machine; the load average is
+printed before and after.
+
+Modes come from ``rollnoise.modes`` (straight-web wheel, 12 modes per n below 15 kHz);
 ``--inputs DIR`` takes ``DIR/mesh.nc`` and ``DIR/modes.nc`` of a study instead (e.g.
-``results/curved_web``). ``--against REV`` also runs ``src/rollnoise/radiation.py`` of git
-revision REV (a revision where the radiation stage is that one module, before the
-``rollnoise.radiation`` package) in the same run (same inputs, same machine load) and prints
-the CPU-time ratio and the largest relative differences of σ and R_n. CPU time includes the
-worker processes.
+``results/curved_web``). ``--against REV`` also measures the ``src/`` of git revision REV in a
+subprocess (same inputs, same run) and prints the per-frequency CPU ratio old/new and the
+largest relative differences of σ and R_n between the two; ``--reference FILE`` compares with a
+radiation.nc of a study as well.
 
     OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python benchmarks/bench_radiation.py [workers]
-        [--inputs results/curved_web] [--against e0fed1a]
+        [--inputs results/straight_web] [--against REV] [--reference FILE]
 """
 
 import argparse
-import importlib.util
+import json
 import os
 import resource
 import subprocess
@@ -24,68 +29,73 @@ import tempfile
 import time
 from pathlib import Path
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
 
 from rollnoise import datasets, radiation  # noqa: E402
-from rollnoise.geometry import load_profile  # noqa: E402
-from rollnoise.mesh import build_mesh  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
+N_MAX, EPW = 10, 6.0
 
 
-def modes_for(mesh, n_values, count=12):
-    if importlib.util.find_spec("rollnoise.modes") is not None:
-        from rollnoise import fe, modes
+def inputs(directory):
+    """(mesh, modes, wheel name) of a study directory, or the straight web built here."""
+    if directory:
+        d = Path(directory)
+        return datasets.read(d / "mesh.nc"), datasets.read(d / "modes.nc"), d.name
+    from rollnoise import fe, modes
+    from rollnoise.geometry import load_profile
+    from rollnoise.mesh import build_mesh
 
-        mats = fe.assemble(mesh, fe.Material(2.1e11, 0.3, 7850.0))
-        return modes.modal_basis(mesh, mats, n_values, fmax=15000.0), "rollnoise.modes"
-    bnode = np.unique(mesh["boundary_edges"].values)
-    r, z = mesh["r"].values[bnode], mesh["z"].values[bnode]
-    shape = np.zeros((len(n_values), bnode.size, 3, count))
-    for j in range(count):
-        shape[:, :, 0, j] = np.cos(j * np.pi * r / 0.46)
-        shape[:, :, 2, j] = np.sin((j + 1) * np.pi * r / 0.46) * (1 + z)
-    labels = np.array([["axial", "radial"] * (count // 2)] * len(n_values))
-    return xr.Dataset(
-        {"boundary_shape": (("n", "bnode", "component", "mode"), shape),
-         "label": (("n", "mode"), labels),
-         "below_fmax": (("n", "mode"), np.ones(labels.shape, np.int8)),
-         "f0": (("n", "mode"), np.ones(labels.shape))},
-        coords={"n": list(n_values), "bnode": bnode}), "synthetic (12 per n)"
+    mesh = build_mesh(load_profile(ROOT / "config/wheels/straight_web.yaml"), 0.01)
+    mats = fe.assemble(mesh, fe.Material(2.1e11, 0.3, 7850.0))
+    return mesh, modes.modal_basis(mesh, mats, list(range(N_MAX + 1)), fmax=15000.0), \
+        "straight_web"
 
 
-def module_at(rev, tmp):
-    """rollnoise.radiation as of git revision ``rev`` (imported under another name)."""
-    shown = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:src/rollnoise/radiation.py"],
-                           capture_output=True, text=True)
-    if shown.returncode != 0:
-        sys.exit(f"--against {rev}: no single-module src/rollnoise/radiation.py at that revision")
-    source = shown.stdout
-    path = Path(tmp) / "radiation_at_rev.py"
-    path.write_text(source)
-    spec = importlib.util.spec_from_file_location("radiation_at_rev", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # the worker processes unpickle its task function by name
-    spec.loader.exec_module(module)
-    return module
+def per_frequency(mesh, modes):
+    """CPU time of each frequency's solve and of each boundary group's set-up (one process)."""
+    freqs = radiation.third_octave_centres(10, 10000)
+    sel = modes.sel(n=[n for n in modes["n"].values if n <= N_MAX])
+    groups = {}
+    for f in freqs:
+        bds = radiation.boundary_from_mesh(mesh, f, EPW)
+        groups.setdefault(tuple(np.bincount(bds["element_edge"].values)), (bds, []))[1].append(f)
+    rows, setup = [], 0.0
+    for bds, fs in groups.values():
+        start = time.process_time()
+        b = radiation.as_boundary(bds)
+        psi = radiation.modal_normal_shapes(bds, sel)
+        rhs = np.concatenate([psi, psi * radiation.surface_mask(bds, radiation.RADIAL_TAGS)[
+            None, :, None, None], psi * radiation.surface_mask(bds, radiation.AXIAL_TAGS)[
+            None, :, None, None]], axis=-1)
+        problem = radiation.RadiationProblem(b, max(fs), chief_seed=0)
+        _ = getattr(problem, "quadrature", None)  # frequency-independent part, where cached
+        setup += time.process_time() - start
+        for f in fs:
+            start = time.process_time()
+            problem.solve(f, sel["n"].values.astype(int), rhs)
+            rows.append((float(f), b.n_elements, int(problem.chief_r.size),
+                         time.process_time() - start))
+    return sorted(rows), setup
 
 
-def timed(module, mesh, modes, workers):
-    """(dataset, wall s, CPU s of this process and its finished workers)."""
+def whole_job(mesh, modes, workers):
+    """(dataset, wall s, CPU s of this process and its finished workers) of wheel_radiation."""
     def cpu():
         own, kids = (resource.getrusage(w) for w in (resource.RUSAGE_SELF,
                                                     resource.RUSAGE_CHILDREN))
         return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
     c0, w0 = cpu(), time.perf_counter()
-    ds = module.wheel_radiation(mesh, modes, radiation.third_octave_centres(10, 10000), n_max=10,
-                                elements_per_wavelength=6, workers=workers)
+    ds = radiation.wheel_radiation(mesh, modes, radiation.third_octave_centres(10, 10000),
+                                   n_max=N_MAX, elements_per_wavelength=EPW, workers=workers)
     return ds, time.perf_counter() - w0, cpu() - c0
 
 
 def max_rel_diff(a, b):
+    """Largest relative differences of the σ variables and of R_n (scaled by √(R_ii R_jj))."""
     out = {}
     for name in ("sigma_radial", "sigma_axial", "sigma_radial_mode", "sigma_axial_mode"):
         x, y = a[name].values, b[name].values
@@ -99,33 +109,79 @@ def max_rel_diff(a, b):
     return out
 
 
+def measure(mesh, modes, workers):
+    """Both measurements as a JSON-able dict, and the driver's dataset."""
+    rows, setup = per_frequency(mesh, modes)
+    ds, wall, cpu = whole_job(mesh, modes, workers)
+    rss = [resource.getrusage(w).ru_maxrss / 1e6 for w in (resource.RUSAGE_SELF,
+                                                            resource.RUSAGE_CHILDREN)]
+    return {"rows": rows, "setup": setup, "wall": wall, "cpu": cpu, "rss": rss}, ds
+
+
+def against(rev, directory, workers):
+    """measure() of the src/ of git revision ``rev`` in a subprocess: (report, dataset)."""
+    tmp = Path(tempfile.mkdtemp(prefix="bench_radiation_"))
+    tar = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src"], capture_output=True)
+    if tar.returncode != 0:
+        sys.exit(f"--against {rev}: {tar.stderr.decode().strip()}")
+    subprocess.run(["tar", "-x", "-C", str(tmp)], input=tar.stdout, check=True)
+    env = dict(os.environ, PYTHONPATH=str(tmp / "src"))
+    subprocess.run([sys.executable, __file__, str(workers), "--inputs", directory,
+                    "--save", str(tmp / "radiation.nc"), "--report", str(tmp / "report.json")],
+                   env=env, check=True, stdout=subprocess.DEVNULL)
+    return json.loads((tmp / "report.json").read_text()), datasets.read(tmp / "radiation.nc")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("workers", nargs="?", type=int, default=2)
     parser.add_argument("--inputs", help="directory with mesh.nc and modes.nc of a study")
-    parser.add_argument("--against", help="git revision whose radiation.py is timed too")
+    parser.add_argument("--against", help="git revision whose src/ is measured too")
+    parser.add_argument("--reference", help="a radiation.nc to compare the results with")
+    parser.add_argument("--save", help=argparse.SUPPRESS)  # used by --against
+    parser.add_argument("--report", help=argparse.SUPPRESS)
     args = parser.parse_args()
-    if args.inputs:
-        mesh = datasets.read(Path(args.inputs) / "mesh.nc")
-        modes, source = datasets.read(Path(args.inputs) / "modes.nc"), args.inputs
-        wheel = Path(args.inputs).name
-    else:
-        mesh = build_mesh(load_profile(ROOT / "config/wheels/straight_web.yaml"), 0.01)
-        (modes, source), wheel = modes_for(mesh, list(range(11))), "straight_web"
-    ds, wall, cpu = timed(radiation, mesh, modes, args.workers)
-    print(f"{wheel}, modes: {source}; n = 0..10, {ds.sizes['frequency']} third-octave "
-          f"centres, {ds.sizes['mode']} modes per n; boundary elements "
-          f"{ds['boundary_elements'].values.min()}..{ds['boundary_elements'].values.max()}")
-    print(f"all sigma and R_n: {wall:.1f} s wall, {cpu:.1f} s CPU with {args.workers} processes "
-          f"(budget 300 s, ratio {wall / 300:.2f}; load average {os.getloadavg()[0]:.1f})")
-    if args.against:
-        with tempfile.TemporaryDirectory() as tmp:
-            old, old_wall, old_cpu = timed(module_at(args.against, tmp), mesh, modes,
-                                           args.workers)
-        print(f"radiation.py at {args.against}: {old_wall:.1f} s wall, {old_cpu:.1f} s CPU; "
-              f"same-run CPU ratio old/new {old_cpu / cpu:.2f} (wall {old_wall / wall:.2f})")
-        for name, value in max_rel_diff(old, ds).items():
-            print(f"  max relative difference {name}: {value:.1e}")
+    load = os.getloadavg()[0]
+    mesh, modes, wheel = inputs(args.inputs)
+    if args.against and not args.inputs:
+        args.inputs = tempfile.mkdtemp(prefix="bench_radiation_inputs_")
+        for name, ds in (("mesh", mesh), ("modes", modes)):
+            ds.to_netcdf(Path(args.inputs) / f"{name}.nc", engine="netcdf4", auto_complex=True)
+    old, old_ds = against(args.against, args.inputs, args.workers) if args.against else (
+        None, None)
+    new, ds = measure(mesh, modes, args.workers)
+    if args.save:
+        ds.to_netcdf(args.save, engine="netcdf4", auto_complex=True)
+    if args.report:
+        Path(args.report).write_text(json.dumps(new))
+        return
+    print(f"{wheel}: n = 0..{N_MAX}, {ds.sizes['frequency']} third-octave centres, "
+          f"{ds.sizes['mode']} modes per n; load average {load:.1f} at the start")
+    print("frequency (Hz)  elements  CHIEF  CPU (s)" + ("  old CPU (s)  old/new" if old else ""))
+    for i, (f, ne, nc, t) in enumerate(new["rows"]):
+        line = f"{f:14.1f}  {ne:8d}  {nc:5d}  {t:7.2f}"
+        if old:
+            line += f"  {old['rows'][i][3]:11.2f}  {old['rows'][i][3] / t:7.2f}"
+        print(line)
+    for label, rep in (("this code", new), (f"at {args.against}", old)):
+        if rep is None:
+            continue
+        solves = sum(r[3] for r in rep["rows"])
+        print(f"{label}: solves {solves:.1f} s CPU + set-up {rep['setup']:.1f} s in one process; "
+              f"wheel_radiation with {args.workers} processes {rep['wall']:.1f} s wall, "
+              f"{rep['cpu']:.1f} s CPU, peak RSS {rep['rss'][1]:.2f} GB per worker "
+              f"({rep['rss'][0]:.2f} GB this process)")
+    if old:
+        ratio = sum(r[3] for r in old["rows"]) / sum(r[3] for r in new["rows"])
+        print(f"same-run CPU ratio old/new: solves {ratio:.2f}, whole job "
+              f"{old['cpu'] / new['cpu']:.2f}")
+    for name, ref in ((f"at {args.against}", old_ds), (args.reference, args.reference)):
+        if ref is None:
+            continue
+        ref = datasets.read(ref) if isinstance(ref, str) else ref
+        for key, value in max_rel_diff(ref, ds).items():
+            print(f"  max relative difference to {name}, {key}: {value:.1e}")
+    print(f"load average {os.getloadavg()[0]:.1f} at the end")
 
 
 if __name__ == "__main__":

@@ -34,8 +34,9 @@ def test_ring_kernels_match_adaptive_quadrature(gap):
 
 
 def test_ring_kernels_equal_the_same_quadrature_written_out():
-    """The fast kernel arithmetic (cos/sin of kR from tan(kR/2), the φ-sums as one matrix
-    product, the static correction) against the same GL rule evaluated directly with np.exp."""
+    """The fast kernel arithmetic (R² and D as a matrix product, e^{−ikR} from a table, the
+    φ-sums as one matrix product, the static correction) against the same GL rule evaluated
+    directly with np.exp."""
     rng = np.random.default_rng(3)
     P, k, n_max, n_phi = 300, 60.0, 10, 57
     r, rs = 0.05 + 0.4 * rng.random(P), 0.05 + 0.4 * rng.random(P)
@@ -56,6 +57,23 @@ def test_ring_kernels_equal_the_same_quadrature_written_out():
         h0 + (D / R ** 3) @ w / (2 * np.pi))[:, None]
     np.testing.assert_allclose(G, g, rtol=0, atol=1e-13 * np.abs(g).max())
     np.testing.assert_allclose(H, h, rtol=0, atol=1e-13 * np.abs(h).max())
+
+
+def test_table_exponential_matches_numpy():
+    """scale·e^{−ix} from the table and short Taylor series over the arguments of the wheel (kR
+    up to ~200), at table nodes and half-way between them: the error is that of rounding x
+    itself (the reduction x/(2π/T) is rounded to ~1 ulp of x), plus 2e-15."""
+    from rollnoise.radiation.kernels import _STEP, _exp_minus_i, _exp_work
+
+    rng = np.random.default_rng(5)
+    j = np.arange(0, 40_000, 7)
+    x = np.concatenate([400.0 * rng.random(20_000), 1e-3 * rng.random(100), [0.0],
+                        j * _STEP, (j + 0.5) * _STEP])
+    scale = 0.5 + rng.random(x.size)
+    re, im = np.empty_like(x), np.empty_like(x)
+    _exp_minus_i(x, re, im, scale, _exp_work(x.shape))
+    error = np.abs(re + 1j * im - scale * np.exp(-1j * x))
+    assert np.all(error <= scale * (2e-15 + 2 * np.finfo(float).eps * x))
 
 
 def test_bessel_orders_match_scipy_including_small_arguments():

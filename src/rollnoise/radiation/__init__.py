@@ -75,7 +75,7 @@ from rollnoise.radiation.solver import (  # noqa: F401
     chief_points,
     default_chief_count,
     element_quadrature,
-    far_field_operators,
+    far_field,
     incidence,
     integral_operators,
     nodal_to_elementwise,

@@ -64,61 +64,113 @@ def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s, out=None
     """:func:`ring_kernels` given the static kernels G_0^s, H_0^s (P,) (they do not depend on
     k), returned as G, H (n_max+1, P) (written into ``out`` = (G, H) if given).
 
-    cos kR and sin kR come from τ = tan(kR/2): cos = (1−τ²)/(1+τ²), sin = 2τ/(1+τ²) (absolute
-    error ~2e-16, several times cheaper than ``np.cos`` + ``np.sin``); the four real φ-sums
-    (Re, Im of G and H) are one matrix product; work arrays of ``_CHUNK`` values are reused.
+    Per point pair and φ node the integrands are g = e^{−ikR}/R and h = −(1 + ikR) g D/R²
+    (docs/bem.md), in this order: R² and D for a chunk of pairs as one matrix product
+    (pair coefficients × (1, cos φ)), then e^{−ikR} from a table (:func:`_exp_minus_i`); the
+    four real φ-sums (Re, Im of g and h) against w cos nφ are one matrix product for all n.
+    Work arrays of ``_CHUNK`` values are reused (a chain of element-wise passes in cache).
     """
     phi, w = gauss_legendre(n_phi)
     phi = 0.5 * np.pi * (phi + 1.0)
     w = 0.5 * np.pi * w / (2.0 * np.pi)  # includes the 2/(4π) of the half-range
     cos_t = np.cos(np.outer(np.arange(n_max + 1), phi)) * w  # (N+1, Q)
-    cphi = np.cos(phi)
+    basis = np.stack([np.ones_like(phi), np.cos(phi)])  # (2, Q): R², D linear in cos φ
     P, Q = r.size, n_phi
     G, H = out if out is not None else (np.empty((n_max + 1, P), complex) for _ in range(2))
     step = max(1, _CHUNK // Q)
     n = min(step, P)
-    buf = np.empty((4, n, Q))  # integrands Re g, −Im g, −Re h, −Im h (without the weights)
-    R, inv_R, t, tau, tmp = (np.empty((n, Q)) for _ in range(5))
+    coef = np.empty((2 * n, 2))
+    quad = np.empty((2 * n, Q))  # R² (then kR), −D (then −D/R², −D/R³) per pair and node
+    planes = np.empty((4, n, Q))  # Re g, Im g, Re h, Im h
+    sums = np.empty((n_max + 1, 4 * n))
+    inv_R = np.empty((n, Q))
+    work = _exp_work((n, Q))
     for a in range(0, P, step):
         s = slice(a, min(a + step, P))
         m = s.stop - s.start
-        x, y, dz = r[s, None], rs[s, None], zs[s, None] - z[s, None]
-        Rm, iR, tm, ta, tp = R[:m], inv_R[:m], t[:m], tau[:m], tmp[:m]
-        bm = buf if m == n else np.empty((4, m, Q))
-        np.multiply(-2.0 * x * y, cphi, out=Rm)
-        Rm += x * x + y * y + dz * dz  # R²
-        np.multiply(-(nrs[s, None] * x), cphi, out=tm)
-        tm += nrs[s, None] * y + nzs[s, None] * dz  # D
-        tm /= Rm  # D/R²
-        np.sqrt(Rm, out=Rm)
-        np.divide(1.0, Rm, out=iR)
-        tm *= iR  # t = D/R³
-        np.multiply(0.5 * k, Rm, out=ta)
-        np.tan(ta, out=ta)  # τ = tan(kR/2)
-        np.multiply(ta, ta, out=tp)
-        c, sn = bm[0], bm[1]
-        np.subtract(1.0, tp, out=c)
-        tp += 1.0
-        np.divide(1.0, tp, out=tp)  # 1/(1+τ²)
-        c *= tp  # cos kR
-        np.multiply(ta, tp, out=sn)
-        sn *= 2.0  # sin kR;  e^{−ikR} = c − i sn
-        Rm *= k  # kR
-        # −(1 + ikR) e^{−ikR} D/R³ = −t[(c + kR sn) + i(kR c − sn)]
-        np.multiply(Rm, sn, out=bm[2])
-        bm[2] += c
-        bm[2] *= tm
-        np.multiply(Rm, c, out=bm[3])
-        bm[3] -= sn
-        bm[3] *= tm
-        c *= iR
-        sn *= iR
-        sums = (cos_t @ bm.reshape(4 * m, Q).T).reshape(n_max + 1, 4, m)
-        G[:, s].real = sums[:, 0] + (g0s[s] - iR @ w)
-        G[:, s].imag = -sums[:, 1]
-        H[:, s].real = (h0s[s] + tm @ w) - sums[:, 2]
-        H[:, s].imag = -sums[:, 3]
+        x, y, dz = r[s], rs[s], zs[s] - z[s]
+        cf = coef[:2 * m]
+        cf[:m, 0] = x * x + y * y + dz * dz  # R² = cf0 + cf1 cos φ
+        cf[:m, 1] = -2.0 * x * y
+        cf[m:, 0] = -(nrs[s] * y + nzs[s] * dz)  # −D = cf0 + cf1 cos φ
+        cf[m:, 1] = nrs[s] * x
+        qm = quad[:2 * m]
+        np.matmul(cf, basis, out=qm)
+        kR, v = qm[:m], qm[m:]
+        iR = inv_R[:m]
+        pl = planes[:, :m] if m == n else np.empty((4, m, Q))
+        v /= kR  # −D/R²
+        np.sqrt(kR, out=kR)
+        np.divide(1.0, kR, out=iR)
+        kR *= k
+        g_re, g_im, h_re, h_im = pl
+        _exp_minus_i(kR, g_re, g_im, iR, [wk[:m] for wk in work])  # g = e^{−ikR}/R
+        # h = −(1 + ikR) g D/R² = v (1 + ikR) g
+        np.multiply(kR, g_im, out=h_re)
+        np.subtract(g_re, h_re, out=h_re)
+        h_re *= v
+        np.multiply(kR, g_re, out=h_im)
+        h_im += g_im
+        h_im *= v
+        v *= iR  # −D/R³, the static integrand of H
+        sm = sums[:, :4 * m]
+        np.matmul(cos_t, pl.reshape(4 * m, Q).T, out=sm)
+        np.add(sm[:, :m], g0s[s] - iR @ w, out=G[:, s].real)
+        G[:, s].imag = sm[:, m:2 * m]
+        np.add(sm[:, 2 * m:3 * m], h0s[s] - v @ w, out=H[:, s].real)
+        H[:, s].imag = sm[:, 3 * m:]
     return G, H
+
+
+_TABLE = 2048  # e^{−iθ} at θ = 2πj/_TABLE: the rest |b| ≤ π/_TABLE needs Taylor terms to b⁴
+_STEP = 2.0 * np.pi / _TABLE
+_COS = np.cos(_STEP * np.arange(_TABLE))
+_MINUS_SIN = -np.sin(_STEP * np.arange(_TABLE))
+_ROUND = 1.5 * 2.0 ** 52  # x + _ROUND − _ROUND rounds x to an integer held in the low bits
+
+
+def _exp_work(shape):
+    """Work arrays of :func:`_exp_minus_i`: four float arrays and one int64 array."""
+    return [*(np.empty(shape) for _ in range(4)), np.empty(shape, np.int64)]
+
+
+def _exp_minus_i(x, re, im, scale, work):
+    """re + i·im = scale·e^{−ix} for real x (|x| < 2^50), in cache-sized element-wise passes.
+
+    x = (j + f)·2π/T with j an integer and |f| ≤ ½: e^{−ix} = e^{−2πij/T} e^{−ib} with the first
+    factor from a table of T = 2048 values and b = f·2π/T (|b| ≤ 1.6e-3) from cos b ≈ 1 − b²/2
+    + b⁴/24 and sin b ≈ b − b³/6 (truncation below 1e-16). About 3× cheaper here than
+    ``np.cos`` + ``np.sin`` (or ``np.tan`` of x/2) at the arguments of the wheel (kR up to ~200),
+    with the same accuracy. ``scale`` (the factor 1/R of the kernel) is applied on the way.
+    """
+    t, j, cb, sb, index = work
+    np.multiply(x, 1.0 / _STEP, out=t)
+    np.add(t, _ROUND, out=j)
+    np.bitwise_and(j.view(np.int64), _TABLE - 1, out=index)  # j mod T from the low bits
+    j -= _ROUND  # j
+    t -= j
+    t *= _STEP  # b
+    np.multiply(t, t, out=j)  # b²
+    np.multiply(j, 1.0 / 24.0, out=cb)
+    cb -= 0.5
+    cb *= j
+    cb += 1.0  # cos b
+    np.multiply(j, -1.0 / 6.0, out=sb)
+    sb += 1.0
+    sb *= t  # sin b
+    cb *= scale
+    sb *= scale
+    cos_j, msin_j = t, j  # (cos − i sin)(2πj/T)
+    np.take(_COS, index, out=cos_j, mode="wrap")
+    np.take(_MINUS_SIN, index, out=msin_j, mode="wrap")
+    # (cos_j − i sin_j)(cos b − i sin b)
+    np.multiply(cos_j, cb, out=re)
+    np.multiply(msin_j, sb, out=im)
+    re += im
+    np.multiply(msin_j, cb, out=im)
+    np.multiply(cos_j, sb, out=cb)
+    im -= cb
+    return re, im
 
 
 # ----------------------------------------------------------------------------- far field

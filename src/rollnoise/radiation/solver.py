@@ -342,13 +342,15 @@ def default_chief_count(boundary: Boundary, frequency_max: float, c0: float = SO
     return int(min(64, 8 + np.ceil(2 * section_area(boundary) / lam ** 2)))
 
 
-def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int = 4,
-                        n_theta: int | None = None):
-    """Linear maps from nodal p and element-wise q to the far-field amplitude F_n(ϑ).
+def far_field(boundary: Boundary, k: float, n_values, p, q, *, n_gauss: int = 4,
+              n_theta: int | None = None):
+    """Far-field amplitude F_n(ϑ) of nodal pressures p (n, node, rhs) and element-wise
+    q = ∂p/∂n (n, element·3, rhs), and the weights w (θ,) of GL in cos ϑ: W = (π/ρ0c0) Σ_θ w |F|².
 
-    F_n(ϑ) = ½ ∫_Γ [p ∂E/∂n′ − E q] r′ds′ with E = iⁿ J_n(kr′sinϑ) e^{ikz′cosϑ} (docs/bem.md).
-    Returns Fp (n, θ, node), Fq (n, θ, element, 3) and the weights w (θ,) of GL in cos ϑ, so that
-    W = (π/ρ0c0) Σ_θ w |F|².
+    F_n(ϑ) = ½ ∫_Γ [p ∂E/∂n′ − E q] r′ds′ with E = iⁿ J_n(kr′sinϑ) e^{ikz′cosϑ} and
+    ∂E/∂n′ = iⁿ [k sinϑ n_r′ J_n′ + ik cosϑ n_z′ J_n] e^{ikz′cosϑ} (docs/bem.md). p and q are
+    interpolated to the Gauss points first, so that each n is two complex matrix products
+    (θ × Gauss points) · (Gauss points × rhs) and no operator to the nodes is formed.
     """
     n_values = np.asarray(n_values)
     extent = 2 * boundary.r.max() + np.ptp(boundary.z)
@@ -357,30 +359,33 @@ def far_field_operators(boundary: Boundary, k: float, n_values, *, n_gauss: int 
     sin_t = np.sqrt(1.0 - mu * mu)
     xg, wg = gauss_legendre(n_gauss)
     yr, yz, jac, nr, nz, N = element_points(boundary.coordinates(), xg)
-    arg = k * yr[None] * sin_t[:, None, None]  # (T, E, g)
+    E, rhs = boundary.n_elements, p.shape[-1]
+    weight = 0.5 * wg * jac * yr  # (E, g): ½ r′ds′
+    p_g = (N @ p[:, boundary.elements]) * weight[..., None]  # (n, E, g, rhs)
+    q_g = (N @ q.reshape(-1, E, 3, rhs)) * weight[..., None]
+    P_r = (p_g * nr[..., None]).reshape(n_values.size, -1, rhs)  # (n, E·g, rhs)
+    PQ = np.concatenate([p_g * (nz[..., None] * 1j * k), -q_g], -1).reshape(
+        n_values.size, -1, 2 * rhs)
     orders = np.abs(n_values)
-    J = bessel_j_orders(int(orders.max()) + 1, arg)  # (orders, T, E, g)
-    phase = np.exp(1j * k * yz[None] * mu[:, None, None])  # (T, E, g)
-    wq = 0.5 * (wg * jac * yr)[..., None] * N  # (E, g, 3)
-    S = incidence(boundary)
-    Fp = np.empty((n_values.size, n_theta, boundary.n_nodes), complex)
-    Fq = np.empty((n_values.size, n_theta, boundary.n_elements, 3), complex)
+    J = bessel_j_orders(int(orders.max()) + 1, k * yr.reshape(1, -1) * sin_t[:, None])
+    phase = np.exp(1j * k * yz.reshape(1, -1) * mu[:, None])  # (θ, E·g)
+    F = np.empty((n_values.size, n_theta, rhs), complex)
     for i, order in enumerate(orders):  # one n at a time: bounded memory
-        dJ = 0.5 * ((J[order - 1] if order > 0 else -J[1]) - J[order + 1])  # J_n′
         # E_{−n} = E_n: i^{−n} J_{−n} = i^{−n} (−1)^n J_n = iⁿ J_n
-        ipow_phase = (1j ** order) * phase
-        E_fun = ipow_phase * J[order]
-        dE = ipow_phase * (k * sin_t[:, None, None] * nr[None] * dJ
-                           + 1j * k * mu[:, None, None] * nz[None] * J[order])
-        Fp[i] = (S.T @ _weight_points(dE, wq).reshape(n_theta, -1).T).T
-        Fq[i] = -_weight_points(E_fun, wq)
-    return Fp, Fq, wt
+        dJ = 0.5 * ((J[order - 1] if order > 0 else -J[1]) - J[order + 1])  # J_n′
+        both = (phase * J[order]) @ PQ[i]  # (θ, 2 rhs): ik cosϑ n_z′ part and −E q part
+        F[i] = (1j ** order) * ((k * sin_t[:, None]) * ((phase * dJ) @ P_r[i])
+                                + mu[:, None] * both[:, :rhs] + both[:, rhs:])
+    return F, wt
 
 
 def _weight_points(values, weights):
     """Σ_g values[t, e, g] weights[e, g, a] → (t, e, a) for complex values and real weights,
-    in real arithmetic (``einsum`` would promote the weights to complex)."""
-    out = np.einsum("tegc,ega->teac", values.view(float).reshape(*values.shape, 2), weights)
+    in real arithmetic as one batched matrix product over e (``einsum`` would promote the
+    weights to complex and loop without BLAS)."""
+    T, E, g = values.shape
+    v = values.view(float).reshape(T, E, g, 2).transpose(1, 0, 3, 2).reshape(E, 2 * T, g)
+    out = np.matmul(v, weights).reshape(E, T, 2, -1).transpose(1, 0, 3, 2)
     return np.ascontiguousarray(out).view(complex)[..., 0]
 
 
@@ -498,8 +503,7 @@ class RadiationProblem:
             aug[:, :n], aug[:, n:] = A[order], -Gq[i]
             (Rm,) = scipy.linalg.qr(aug, mode="r", overwrite_a=True, check_finite=False)
             p[i] = scipy.linalg.solve_triangular(Rm[:n, :n], Rm[:n, n:], check_finite=False)
-        Fp, Fq, wt = far_field_operators(self.boundary, k, n_values)
-        F = Fp @ p + Fq.reshape(n_values.size, wt.size, 3 * E) @ q
+        F, wt = far_field(self.boundary, k, n_values, p, q)
         scale = np.pi / (self.rho0 * self.c0)
         R = scale * np.einsum("t,nti,ntj->nij", wt, F.conj(), F)
         return RadiationResult(p, F, wt, R, np.real(np.einsum("nii->ni", R)))

@@ -5,6 +5,8 @@ frequency chunks solved in worker processes.
 
 from __future__ import annotations
 
+import itertools
+import os
 import time
 
 import numpy as np
@@ -37,32 +39,55 @@ def third_octave_centres(low: float = 10.0, high: float = 10000.0) -> np.ndarray
     return bands.third_octave_bands(low, high)["centre"]
 
 
+_GROUPS: dict = {}  # this process's set-up of the boundary groups of one wheel_radiation call
+_CALLS = itertools.count()
+
+
+def _group_setup(key, bds, sel, fmax, rho0, c0, chief_seed):
+    """Right-hand sides, surface norms and the :class:`RadiationProblem` (CHIEF rings and the
+    frequency-independent quadrature) of one boundary group, built once per process.
+
+    A group's frequencies are split into several tasks for load balance; without the cache
+    every task would build the same problem again (0.3–1 s of CPU each). ``key`` = (call,
+    group): entries of an earlier call are dropped.
+    """
+    if key not in _GROUPS:
+        for old in [k for k in _GROUPS if k[0] != key[0]]:
+            del _GROUPS[old]
+        b = as_boundary(bds)
+        psi = modal_normal_shapes(bds, sel)  # (n, E, 3, M)
+        psi_r = psi * surface_mask(bds, RADIAL_TAGS)[None, :, None, None]
+        psi_z = psi * surface_mask(bds, AXIAL_TAGS)[None, :, None, None]
+        rhs = np.concatenate([psi, psi_r, psi_z], axis=-1)
+        norm_r = rho0 * c0 * np.pi * surface_mean_square(b, np.moveaxis(psi_r, 0, 2))  # (n, M)
+        norm_z = rho0 * c0 * np.pi * surface_mean_square(b, np.moveaxis(psi_z, 0, 2))
+        problem = RadiationProblem(b, fmax, rho0=rho0, c0=c0, chief_seed=chief_seed)
+        _ = problem.quadrature  # built here, reused by every frequency of the group
+        _GROUPS[key] = rhs, norm_r, norm_z, problem
+    return _GROUPS[key]
+
+
 def _radiation_task(args):
     """Solve one boundary at some frequencies: R (n, f, M, M), σ_r, σ_z (n, f, M), counts, log."""
-    bds, sel, freqs, fmax, rho0, c0, chief_seed = args
+    key, bds, sel, freqs, fmax, rho0, c0, chief_seed = args
     M = sel.sizes["mode"]
-    b = as_boundary(bds)
-    psi = modal_normal_shapes(bds, sel)  # (n, E, 3, M)
-    psi_r = psi * surface_mask(bds, RADIAL_TAGS)[None, :, None, None]
-    psi_z = psi * surface_mask(bds, AXIAL_TAGS)[None, :, None, None]
-    rhs = np.concatenate([psi, psi_r, psi_z], axis=-1)
-    norm_r = rho0 * c0 * np.pi * surface_mean_square(b, np.moveaxis(psi_r, 0, 2))  # (n, M)
-    norm_z = rho0 * c0 * np.pi * surface_mean_square(b, np.moveaxis(psi_z, 0, 2))
-    problem = RadiationProblem(b, fmax, rho0=rho0, c0=c0, chief_seed=chief_seed)
+    rhs, norm_r, norm_z, problem = _group_setup(key, bds, sel, fmax, rho0, c0, chief_seed)
+    b = problem.boundary
     n_values = sel["n"].values.astype(int)
     R = np.zeros((n_values.size, freqs.size, M, M), complex)
     sr = np.full((n_values.size, freqs.size, M), np.nan)
     sz = np.full_like(sr, np.nan)
     lines = []
     for i, f in enumerate(freqs):  # one dense BEM problem per frequency
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         res = problem.solve(f, n_values, rhs)
         R[:, i] = res.resistance[:, :M, :M]
         with np.errstate(divide="ignore", invalid="ignore"):
             sr[:, i] = np.where(norm_r > 0, res.power[:, M:2 * M] / norm_r, np.nan)
             sz[:, i] = np.where(norm_z > 0, res.power[:, 2 * M:] / norm_z, np.nan)
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
         lines.append(f"{f:9.2f} Hz: {b.n_elements} elements, {problem.chief_r.size} CHIEF rings,"
-                     f" {time.perf_counter() - start:.1f} s")
+                     f" {wall:.1f} s ({cpu:.1f} s CPU)")
     count = np.full(freqs.size, b.n_elements), np.full(freqs.size, problem.chief_r.size)
     return R, sr, sz, count[0], count[1], lines
 
@@ -124,15 +149,17 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     S_r = surface_area(first, surface_mask(first, RADIAL_TAGS))
     S_z = surface_area(first, surface_mask(first, AXIAL_TAGS))
     tasks = []
-    for bds, idx in groups.values():  # interleaved frequency chunks, one CHIEF set per group
+    call = f"{os.getpid()}-{next(_CALLS)}"
+    # interleaved frequency chunks, one CHIEF set per group
+    for group, (bds, idx) in enumerate(groups.values()):
         fmax = float(frequencies[idx].max())
         chunks = 1 if workers <= 1 else min(len(idx), 3 * workers)  # small tail per worker
         for w in range(chunks):
             part = idx[w::chunks]
-            tasks.append((part, (bds, sel[["boundary_shape"]], frequencies[part], fmax, rho0, c0,
-                                 chief_seed)))
+            tasks.append((part, ((call, group), bds, sel[["boundary_shape"]], frequencies[part],
+                                 fmax, rho0, c0, chief_seed)))
     # largest first (cost ~ elements² per frequency) so that the last task to start is short
-    tasks.sort(key=lambda t: -len(t[0]) * t[1][0].sizes["bem_element"] ** 2)
+    tasks.sort(key=lambda t: -len(t[0]) * t[1][1].sizes["bem_element"] ** 2)
     if workers > 1 and len(tasks) > 1:
         import concurrent.futures
         import multiprocessing
@@ -142,6 +169,7 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
             results = list(pool.map(_radiation_task, [t[1] for t in tasks]))
     else:
         results = [_radiation_task(t[1]) for t in tasks]
+        _GROUPS.clear()
     for (part, _), (R, sr, sz, ne, nc, lines) in zip(tasks, results, strict=True):
         resistance[:, part], sig_r[:, part], sig_z[:, part] = R, sr, sz
         n_elements[part], n_chief[part] = ne, nc
