@@ -11,7 +11,7 @@ import scipy.special
 
 from rollnoise.gauss import gauss_legendre
 
-_CHUNK = 25_000  # (points × φ) per kernel work array: fits the L2 cache (fastest of 12.5k..200k)
+_CHUNK = 25_000  # (points × φ) per kernel work array: fastest of 8k..100k (call overhead, cache)
 PHI_FACTOR = 0.6  # φ points per radian of k·2r (half the first rule tried; docs/validation.md)
 
 
