@@ -168,8 +168,10 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
         with concurrent.futures.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
             results = list(pool.map(_radiation_task, [t[1] for t in tasks]))
     else:
-        results = [_radiation_task(t[1]) for t in tasks]
-        _GROUPS.clear()
+        try:
+            results = [_radiation_task(t[1]) for t in tasks]
+        finally:
+            _GROUPS.clear()  # the set-up is kept only while this call runs
     for (part, _), (R, sr, sz, ne, nc, lines) in zip(tasks, results, strict=True):
         resistance[:, part], sig_r[:, part], sig_z[:, part] = R, sr, sz
         n_elements[part], n_chief[part] = ne, nc
