@@ -23,6 +23,7 @@ import csv
 import datetime as dt
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -114,6 +115,8 @@ def main() -> int:
     start = time.perf_counter()
     run = subprocess.run(cmd, cwd=clone, env=env, capture_output=True, text=True)
     total = time.perf_counter() - start
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)   # Snakemake and all its jobs
+    cpu = usage.ru_utime + usage.ru_stime
     if run.returncode != 0:
         print(run.stderr[-4000:])
         print(f"snakemake failed after {total:.0f} s (clone kept: {clone})")
@@ -125,8 +128,8 @@ def main() -> int:
         per_rule[rule].append(seconds)
     ranked = sorted(per_rule.items(), key=lambda item: -sum(item[1]))
     size = sum(p.stat().st_size for p in (clone / "results").rglob("*") if p.is_file())
-    print(f"total {total:.0f} s wall ({total / 60:.1f} min) for {len(jobs)} jobs; "
-          f"results/ {size / 1e6:.0f} MB; load average at the end {os.getloadavg()[0]:.1f}")
+    print(f"total {total:.0f} s wall ({total / 60:.1f} min), {cpu:.0f} CPU-s, for {len(jobs)} "
+          f"jobs; results/ {size / 1e6:.0f} MB; load average at the end {os.getloadavg()[0]:.1f}")
     print("five most expensive rules (job wall time summed over jobs, Snakemake log):")
     for rule, times in ranked[:5]:
         print(f"  {rule:40s} {sum(times):8.0f} s  ({len(times)} jobs, longest {max(times):.0f} s)")
