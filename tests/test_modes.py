@@ -37,7 +37,7 @@ def test_every_mode_below_fmax_and_same_count(setup):
         f = md["f0"].sel(n=n).values
         flag = md["below_fmax"].sel(n=n).values.astype(bool)
         np.testing.assert_allclose(f[flag], below, rtol=1e-8)
-        np.testing.assert_allclose(f, ref[:f.size], rtol=1e-8)
+        np.testing.assert_array_equal(flag, np.arange(f.size) < below.size)
     assert md.sizes["mode"] == max(counts)
 
 
@@ -131,19 +131,6 @@ def test_basis_missing_a_mode_below_fmax_is_an_error(setup, monkeypatch):
                        match=r"test_wheel, n = 1: the basis does not reach fmax = 12000 Hz: "
                              r"(\d+) modes below it converged, (\d+) exist"):
         modes.modal_basis(mesh, mats, harmonics=[0, 1, 2], fmax=FMAX)
-
-
-def test_too_few_dofs_for_the_mode_count_is_an_error(monkeypatch):
-    """A mesh so coarse that one harmonic has fewer dofs than the common mode count."""
-    mesh = rectangle_mesh(0.0, R1, Z0, Z1, 2, 1, clamped=(), name="coarse_disc")
-    mats = fe.assemble(mesh, STEEL)
-    sizes = {n: modes.reduced_system(mats, n)[0].shape[0] for n in (0, 2)}
-    assert sizes[2] < sizes[0]       # the axis removes more dofs at |n| >= 2
-    monkeypatch.setattr(modes, "count_below", lambda K, M, fmax: K.shape[0])
-    with pytest.raises(modes.ModalBasisError,
-                       match=rf"coarse_disc, n = 2: only {sizes[2]} degrees of freedom, fewer "
-                             rf"than the {sizes[0]} modes"):
-        modes.modal_basis(mesh, mats, harmonics=[0, 2], fmax=FMAX)
 
 
 def test_bad_input_raises(setup):

@@ -65,6 +65,8 @@ def count_below(K, M, fmax: float) -> int:
 def _eigen(K, M, k: int, wheel: str, n: int):
     """k lowest eigenpairs of K φ = λ M φ (sparse shift-invert, dense for tiny systems)."""
     size = K.shape[0]
+    if k == 0:
+        return np.zeros(0), np.zeros((size, 0))
     if size <= max(2 * k + 2, 200):
         vals, vecs = sla.eigh(K.toarray(), M.toarray())
         return vals[:k], vecs[:, :k]
@@ -178,26 +180,49 @@ def nodal_circles(uz_path: np.ndarray, threshold: float = 0.1) -> np.ndarray:
     return counts
 
 
-#: Matrices dataset seen by the worker processes of :func:`_map_harmonics` (set before fork).
+#: Axes of the mode dimension in each array of :func:`project_harmonic`.
+MODE_AXES = {"gyroscopic": (0, 1), "centrifugal": (0, 1), "geometric_stiffness": (0, 1),
+             "surface_gram_radial": (0, 1), "surface_gram_axial": (0, 1),
+             "contact_shape": (0,), "point_shape": (0,), "boundary_shape": (2,),
+             "kinetic_fraction": (0,), "nodal_circles": (0,)}
+#: Values of the padding modes (finite: datasets refuse NaN); below_fmax = 0 marks them.
+PADDING = {name: 0 for name in MODE_AXES} | {"nodal_circles": -1}
+PADDING_LABEL = "none"
+
+
+def padded(values: np.ndarray, count: int, axes, fill) -> np.ndarray:
+    """``values`` extended along its mode ``axes`` to ``count`` entries with ``fill``.
+
+    Each n holds only its modes below fmax; padding makes the arrays of modes.nc rectangular
+    over n without NaN (``below_fmax`` = 0 marks the padding, which enters no model).
+    """
+    width = [(0, 0)] * values.ndim
+    for axis in axes:
+        width[axis] = (0, count - values.shape[axis])
+    return np.pad(values, width, constant_values=fill)
+
+
 #: (mesh, matrices) seen by the worker processes of :func:`_map_harmonics` (set before fork).
 _WORKER_DATA: tuple[xr.Dataset, xr.Dataset] | None = None
 
 
-def _count_task(n: int, fmax: float, data=None) -> tuple[int, int]:
-    """(modes below fmax, reduced size) of harmonic n."""
-    _, mats = _WORKER_DATA if data is None else data
-    K, M, _ = reduced_system(mats, n)
-    return count_below(K, M, fmax), K.shape[0]
+def _harmonic_task(n: int, fmax: float, wheel: str, data=None):
+    """Count, solve and project harmonic n (in a worker): (Sylvester count, f, projections
+    (see :func:`project_harmonic`), warning messages raised there).
 
-
-def _solve_task(n: int, k: int, wheel: str, data=None):
-    """solve_harmonic and the modal projections of harmonic n (in a worker): (f, projections
-    (see :func:`project_harmonic`), warning messages raised there)."""
+    Only the modes below fmax are solved: modes above it enter no model, and solving the
+    largest count of all n for every n cost three times the eigen-solutions of the wheelset.
+    One reduced system serves the count and the solve.
+    """
     mesh, mats = _WORKER_DATA if data is None else data
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        f, vecs = solve_harmonic(mats, n, k, wheel)
-    return f, project_harmonic(mesh, mats, n, vecs[:, :k]), [str(w.message) for w in caught]
+        K, M, T = reduced_system(mats, n)
+        count = count_below(K, M, fmax)
+        vals, vecs = _eigen(K, M, count, wheel, n)
+        f = frequencies_hz(vals)
+        parts = project_harmonic(mesh, mats, n, T @ vecs)
+    return count, f, parts, [str(w.message) for w in caught]
 
 
 def _single_blas_thread() -> None:
@@ -271,12 +296,13 @@ def project_harmonic(mesh: xr.Dataset, mats: xr.Dataset, n: int, vecs: np.ndarra
         out[name] = (un.T * w) @ un / area if area > 0 else np.zeros((count, count))
     contact = int(mesh.attrs["contact_node"])
     web_centre = int(mesh.attrs.get("web_centre_node", contact))
-    nodal = phi.reshape(-1, 3, count)
+    nodal = phi.reshape(n_dof // 3, 3, count)      # explicit: count may be 0
     out["contact_shape"] = nodal[contact][[0, 2]].T
     out["point_shape"] = np.stack([(nodal[node] * np.array([1, 1j, 1])[:, None]).T
                                    for node in (contact, web_centre)], axis=1)
     out["boundary_shape"] = nodal[np.unique(mesh["boundary_edges"].values)]
-    out["kinetic_fraction"] = np.einsum("ncm,ncm->mc", nodal, (M @ phi).reshape(-1, 3, count))
+    out["kinetic_fraction"] = np.einsum("ncm,ncm->mc", nodal,
+                                        (M @ phi).reshape(n_dof // 3, 3, count))
     path = face_path(mesh)
     out["nodal_circles"] = (nodal_circles(nodal[path, 2]) if path.size
                             else np.full(count, -1, dtype=np.int64))
@@ -288,10 +314,11 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
     """Non-rotating modes for each n ≥ 0 with their modal projections (modes contract).
 
     Every mode below ``fmax`` (Hz) of every n is found (counted exactly by Sylvester's inertia,
-    :func:`count_below`); every n holds the same number of modes (the largest count), the
-    extras above fmax flagged by ``below_fmax``. Raises :class:`ModalBasisError` (naming wheel
-    and n) when the eigen-solver does not converge or the basis would miss a mode below fmax.
-    ``workers`` > 1 solves the harmonics in that many forked processes (same results).
+    :func:`count_below`) and only those are solved; every n holds the same number of modes
+    (the largest count), its own modes first, then padding (:data:`PADDING`, ``f0`` = fmax,
+    ``label`` "none") flagged by ``below_fmax`` = 0. Raises :class:`ModalBasisError` (naming
+    wheel and n) when the eigen-solver does not converge or the basis would miss a mode below
+    fmax. ``workers`` > 1 solves the harmonics in that many forked processes (same results).
     """
     harmonics = [int(n) for n in harmonics]
     if not harmonics or min(harmonics) < 0:
@@ -302,30 +329,19 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
                          f"got {fmax}")
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
-    counted = _map_harmonics(_count_task, harmonics, (mesh, mats), workers, fmax)
-    counts = {n: c for n, (c, _) in counted.items()}
-    sizes = {n: size for n, (_, size) in counted.items()}
-    count = max(1, *counts.values())
-    short = {n: size for n, size in sizes.items() if size < count}
-    if short:           # checked before the (expensive) eigen-solutions
-        n, size = next(iter(short.items()))
-        worst = max(counts, key=counts.get)
-        raise ModalBasisError(
-            f"{wheel}, n = {n}: only {size} degrees of freedom, fewer than the {count} modes "
-            f"below fmax = {fmax:g} Hz of n = {worst} that every n must hold; refine the mesh "
-            f"(mesh.max_size) or lower modes.fmax_hz")
     solved = {}
-    for n, (f, parts, messages) in _map_harmonics(_solve_task, harmonics, (mesh, mats),
-                                                  workers, count, wheel).items():
+    for n, (count, f, parts, messages) in _map_harmonics(_harmonic_task, harmonics,
+                                                         (mesh, mats), workers, fmax,
+                                                         wheel).items():
         for message in messages:
             warnings.warn(message, stacklevel=2)
-        solved[n] = (f, parts)
-    for n, (f, _) in solved.items():
-        if np.count_nonzero(f < fmax) < counts[n]:
+        if np.count_nonzero(f < fmax) < count:
             raise ModalBasisError(
                 f"{wheel}, n = {n}: the basis does not reach fmax = {fmax:g} Hz: "
-                f"{np.count_nonzero(f < fmax)} modes below it converged, {counts[n]} exist "
+                f"{np.count_nonzero(f < fmax)} modes below it converged, {count} exist "
                 f"(Sylvester count); lower modes.fmax_hz or change the mesh (mesh.max_size)")
+        solved[n] = (f, parts)
+    count = max(1, *(f.size for f, _ in solved.values()))
 
     _, wr = surface_operator(mesh, RADIAL_TAGS, n_dof)
     _, wa = surface_operator(mesh, AXIAL_TAGS, n_dof)
@@ -333,19 +349,20 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
     bnodes = np.unique(mesh["boundary_edges"].values)
     contact = int(mesh.attrs["contact_node"])
     web_centre = int(mesh.attrs.get("web_centre_node", contact))
-    out = {"f0": np.stack([solved[n][0][:count] for n in harmonics])}
+    out = {"f0": np.stack([padded(solved[n][0], count, (0,), fmax) for n in harmonics])}
 
     def stacked(name):
-        return np.stack([solved[n][1][name] for n in harmonics])
+        return np.stack([padded(solved[n][1][name], count, MODE_AXES[name], PADDING[name])
+                         for n in harmonics])
 
     gyro, cent, geom = (stacked(k) for k in ("gyroscopic", "centrifugal", "geometric_stiffness"))
     gram_r, gram_a = stacked("surface_gram_radial"), stacked("surface_gram_axial")
     contact_shape, point_shape = stacked("contact_shape"), stacked("point_shape")
     boundary, kinetic = stacked("boundary_shape"), stacked("kinetic_fraction")
     circles = stacked("nodal_circles").astype(np.int64)
-    label = LABELS[np.argmax(kinetic, axis=-1)]
-    circles[label != "axial"] = -1
     below = out["f0"] < fmax
+    label = np.where(below, LABELS[np.argmax(kinetic, axis=-1)], PADDING_LABEL)
+    circles[label != "axial"] = -1
 
     var = datasets.variable
 
@@ -353,7 +370,8 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
     ds = xr.Dataset(
         {
             "f0": var(nm, out["f0"], "non-rotating natural frequency", "Hz"),
-            "below_fmax": var(nm, below.astype(np.int8), "mode lies below fmax", "1"),
+            "below_fmax": var(nm, below.astype(np.int8), "mode lies below fmax (0: padding beyond "
+                              "the modes of this n)", "1"),
             "gyroscopic": var(nmm, gyro, "modal gyroscopic matrix phi^H G phi (skew-Hermitian)",
                               "1"),
             "centrifugal": var(nmm, cent, "modal centrifugal matrix phi^H B phi", "1"),

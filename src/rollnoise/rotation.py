@@ -27,7 +27,7 @@ largest one. All speeds of one harmonic are solved in one stacked ``numpy.linalg
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import xarray as xr
@@ -232,6 +232,37 @@ def modal_system(modes: xr.Dataset, n: int, frame: str = "lagrangian",
     )
 
 
+def active_modes(modes: xr.Dataset, n: int) -> np.ndarray:
+    """Indices of the modes of |n| that enter a model: those flagged ``below_fmax`` (all when
+    the flag is absent). modes.nc pads every n to the same number of modes; the padding (and
+    any mode above fmax) is not part of the wheel's model."""
+    if "below_fmax" not in modes:
+        return np.arange(modes.sizes["mode"])
+    return np.flatnonzero(harmonic_values(modes, "below_fmax", n).astype(bool))
+
+
+def restrict_modes(system: ModalSystem, keep: np.ndarray) -> ModalSystem:
+    """The modal system of eq. (24) truncated to the modes ``keep``."""
+    square = {name: getattr(system, name)[np.ix_(keep, keep)] for name in (
+        "mass", "damping", "stiffness", "gyroscopic", "centrifugal", "geometric_stiffness")}
+    return replace(system, omega0=system.omega0[keep], **square)
+
+
+def active_system(modes: xr.Dataset, n: int, frame: str = "lagrangian",
+                  effects: Iterable[str] = ("gyroscopic", "centrifugal")) -> ModalSystem:
+    """The undamped modal system of signed n over its active modes (:func:`active_modes`)."""
+    return restrict_modes(modal_system(modes, n, frame, effects), active_modes(modes, n))
+
+
+def all_modes(branches: np.ndarray, keep: np.ndarray, fill: np.ndarray) -> np.ndarray:
+    """(mode, …) over every stored mode: ``branches`` at the active modes ``keep``, the
+    non-rotating ``fill`` (mode,) of the padding, which has no branch."""
+    out = np.broadcast_to(fill.reshape(-1, *[1] * (branches.ndim - 1)),
+                          (fill.size, *branches.shape[1:])).astype(branches.dtype)
+    out[keep] = branches
+    return out
+
+
 # --------------------------------------------------------------------------------------------
 # State-space eigenproblem (eq. 26)
 # --------------------------------------------------------------------------------------------
@@ -410,13 +441,22 @@ def harmonic_branches(modes: xr.Dataset, n_abs: int, omega, frame, effects,
     continuing −ω0 are the complex conjugates of the −|n| waves (matrices of −n are conj of +n),
     so f_{−|n|} = −ω/2π of those. Returns {n: {omega (mode, speed), mac (mode, speed)}}; with a
     tuple of frames, {frame: that dict} (one eigensolve serves every frame, see
-    :func:`frame_states`; each frame is tracked with its own states).
+    :func:`frame_states`; each frame is tracked with its own states). Only the active modes
+    (:func:`active_modes`) are solved; padding modes keep ω = 2π f0 and MAC 0.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     if np.any(omega < 0):
         raise ValueError("omega: angular velocities must be ≥ 0 (the sign is in the harmonic n)")
     frames = (frame,) if isinstance(frame, str) else tuple(frame)
-    system = modal_system(modes, n_abs, "lagrangian", effects)
+    keep = active_modes(modes, n_abs)
+    omega0 = natural_angular_frequencies(modes, n_abs).astype(complex)
+    nothing = np.zeros(omega0.size)
+    if keep.size == 0:
+        padding = {"omega": all_modes(np.zeros((0, omega.size), complex), keep, omega0),
+                   "mac": all_modes(np.zeros((0, omega.size)), keep, nothing)}
+        out = {s * n_abs: padding for s in ((1, -1) if n_abs else (1,))}
+        return out if isinstance(frame, str) else {name: out for name in frames}
+    system = active_system(modes, n_abs, "lagrangian", effects)
     grid, index = _tracking_grid(omega, max_step)
     lag_values, q_all = lagrangian_modal_eigen(system, grid)
     reference = reference_states(system.omega0)
@@ -430,9 +470,11 @@ def harmonic_branches(modes: xr.Dataset, n_abs: int, omega, frame, effects,
         mac = np.abs(q) ** 2 / np.sum(np.abs(q) ** 2, axis=1, keepdims=True)
         diag = np.concatenate([mac[:, np.arange(size), np.arange(size)],
                                mac[:, np.arange(size), size + np.arange(size)]], axis=1)
-        out = {n_abs: {"omega": picked[:, :size].T, "mac": diag[:, :size].T}}
+        out = {n_abs: {"omega": all_modes(picked[:, :size].T, keep, omega0),
+                       "mac": all_modes(diag[:, :size].T, keep, nothing)}}
         if n_abs != 0:
-            out[-n_abs] = {"omega": -np.conj(picked[:, size:].T), "mac": diag[:, size:].T}
+            out[-n_abs] = {"omega": all_modes(-np.conj(picked[:, size:].T), keep, omega0),
+                           "mac": all_modes(diag[:, size:].T, keep, nothing)}
         result[name] = out
     return result[frame] if isinstance(frame, str) else result
 
@@ -566,14 +608,17 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
     max_omega = float(angular_speed(max_speed_kmh, r0))
     result = np.full((len(harmonics), modes.sizes["mode"]), np.nan)
     for i, n in enumerate(harmonics):
-        system = modal_system(modes, n, "eulerian", effects)
+        keep = active_modes(modes, n)
+        if keep.size == 0:
+            continue
+        system = active_system(modes, n, "eulerian", effects)
         roots, null = critical_angular_speeds(system)
         roots_in, null = roots[roots <= max_omega], null[:, roots <= max_omega]
         if roots_in.size == 0:
             continue
         grid = full_grid[:min(int(np.searchsorted(full_grid, roots_in[-1])) + 1, full_grid.size)]
         size = len(system.omega0)
-        lagrangian = modal_system(modes, n, "lagrangian", effects)
+        lagrangian = active_system(modes, n, "lagrangian", effects)
         values, q_all = lagrangian_modal_eigen(lagrangian, grid)
         values, vectors = frame_states(values, q_all, system.omega0, n, grid, "eulerian")
         order = track_branches(vectors, reference_states(system.omega0))[:, :size]
@@ -595,7 +640,7 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
             else:   # no root in the interval (tracking swapped branches): interpolate
                 f_lo, f_hi = freq[j - 1, k], freq[j, k]
                 root = lo + (hi - lo) * f_lo / (f_lo - f_hi)
-            result[i, k] = train_speed_kmh(root, r0)
+            result[i, keep[k]] = train_speed_kmh(root, r0)
     ds = xr.Dataset(coords={"n": harmonics, "mode": modes["mode"].values})
     found = np.isfinite(result)
     ds["critical_speed_kmh"] = (("n", "mode"), np.where(found, result, max_speed_kmh), {

@@ -16,7 +16,8 @@ def plot_mode_shapes(mesh: xr.Dataset, modes: xr.Dataset, harmonics=(0, 1, 2, 3,
                      per_harmonic: int = 4, scale: float = 0.08) -> Figure:
     """Deformed cross-sections (boundary outline) of the lowest elastic modes per harmonic.
 
-    Rows: harmonics n (those present), columns: the first ``per_harmonic`` modes above 1 Hz;
+    Rows: harmonics n (those present), columns: the first ``per_harmonic`` modes above 1 Hz
+    (padding modes, ``below_fmax`` = 0, left out);
     grey: undeformed boundary. The deformation (ũ_r, ũ_z) is scaled so that the largest
     component (ũ_θ included, so circumferential modes stay nearly flat) is ``scale`` × the
     cross-section size. Axial coordinate z horizontal, radius r vertical, in mm.
@@ -35,7 +36,8 @@ def plot_mode_shapes(mesh: xr.Dataset, modes: xr.Dataset, harmonics=(0, 1, 2, 3,
     rest = np.stack([z[seg], r[seg]], axis=-1)
     for row, n in enumerate(ns):
         sel = modes.sel(n=n)
-        elastic = np.flatnonzero(sel["f0"].values > 1.0)[:per_harmonic]
+        real = sel["below_fmax"].values.astype(bool) if "below_fmax" in sel else True
+        elastic = np.flatnonzero((sel["f0"].values > 1.0) & real)[:per_harmonic]
         for col in range(per_harmonic):
             ax = axes[row, col]
             ax.set_aspect("equal")
