@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from rollnoise import fe, mobility, modes, rotation
+from rollnoise import fe, modes, rotation
 from structured_mesh import rectangle_mesh
 
 STEEL = fe.Material(2.1e11, 0.3, 7850.0)
@@ -102,7 +102,6 @@ def test_padding_enters_no_model(setup):
                                     max_speed_kmh=40000.0, step_kmh=500.0)
     for n in (1, 2, 5):
         keep = rotation.active_modes(md, n)
-        np.testing.assert_array_equal(keep, mobility.active_modes(md, n))
         cut = md.isel(mode=keep, mode2=keep).sel(n=[n])
         alone = rotation.natural_frequencies(cut, speeds_kmh=speeds, effects=effects)
         for s in (n, -n):

@@ -195,7 +195,7 @@ def roughness_density(frequency, speed_kmh: float, rough: xr.Dataset,
 def mobility_outputs(mob: xr.Dataset, modes: xr.Dataset) -> WheelOutputs:
     """:func:`wheel_outputs` restricted to the modes the mobility dataset models (those below
     fmax when it counts its poles)."""
-    active = ({abs(int(n)): mobility.active_modes(modes, int(n)) for n in mob["n"].values}
+    active = ({abs(int(n)): rotation.active_modes(modes, int(n)) for n in mob["n"].values}
               if "pole_count" in mob else None)
     return wheel_outputs(modes, active)
 

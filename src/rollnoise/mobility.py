@@ -144,28 +144,13 @@ def decomposition_error(system: rotation.ModalSystem, omega: float, poles: np.nd
     return float(np.max(np.abs(approx - exact).max(axis=(1, 2)) / scale))
 
 
-def active_modes(modes: xr.Dataset, n: int) -> np.ndarray:
-    """Indices of the modes of |n| that the mobility models use: those below ``modes.fmax_hz``
-    (``below_fmax``). modes.nc holds the same number of modes for every n so that its arrays are
-    not ragged; the extra modes of the higher n lie above fmax and are not part of the model."""
-    if "below_fmax" not in modes:
-        return np.arange(modes.sizes["mode"])
-    return np.flatnonzero(rotation.harmonic_values(modes, "below_fmax", n).astype(bool))
-
-
-def restrict_modes(system: rotation.ModalSystem, keep: np.ndarray) -> rotation.ModalSystem:
-    """The modal system of eq. (24) truncated to the modes ``keep``."""
-    square = {name: getattr(system, name)[np.ix_(keep, keep)] for name in (
-        "mass", "damping", "stiffness", "gyroscopic", "centrifugal", "geometric_stiffness")}
-    return dataclasses.replace(system, omega0=system.omega0[keep], **square)
-
-
 def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
                        damping: Mapping[str, float] | None, cache: dict | None = None):
     """Poles, modal, force and contact residues of one model and signed harmonic.
 
-    Only the modes below fmax (:func:`active_modes`) enter: 2·m_active poles; the modal
-    residues are (pole, mode) over all stored modes with zero columns for the others.
+    Only the modes below fmax (:func:`rollnoise.rotation.active_modes`) enter: 2·m_active
+    poles; the modal residues are (pole, mode) over all stored modes with zero columns for the
+    others.
     The decomposition is checked against direct solves (:func:`decomposition_error`); a
     defective or nearly defective pole set (left after the rigid-mode regularisation) raises
     :class:`DecompositionError` naming wheel, model, n and speed instead of returning
@@ -195,8 +180,8 @@ def rigid_poles(poles) -> np.ndarray:
 def _frame_pole_residue(modes, n, omega, frame, effects, damping, model):
     """Poles and residues of one frame and set of effects (the moving-load models then shift
     the poles, eq. 29)."""
-    keep = active_modes(modes, n)
-    system = regularise_rigid_modes(restrict_modes(
+    keep = rotation.active_modes(modes, n)
+    system = regularise_rigid_modes(rotation.restrict_modes(
         rotation.modal_system(modes, n, frame, effects, damping), keep))
     frame_omega = 0.0 if frame == "lagrangian" else omega
     poles, right, left = pole_residue(system, frame_omega)
@@ -278,7 +263,7 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     size = modes.sizes["mode"]
     directions = list(modes["contact_shape"]["direction"].values)
     nd = len(directions)
-    npole = 2 * max(active_modes(modes, n).size for n in harmonics)
+    npole = 2 * max(rotation.active_modes(modes, n).size for n in harmonics)
     shape = (len(models), len(harmonics), npole)
     poles = np.full(shape, PADDING_POLE, dtype=complex)
     count = np.zeros(shape[:2], dtype=np.int32)
@@ -387,7 +372,8 @@ def direct_contact_mobility(modes: xr.Dataset, speed_kmh: float, model: str, fre
                             damping: Mapping[str, float] | None = None,
                             harmonics: Sequence[int] | None = None) -> np.ndarray:
     """Reference: batched per-frequency solve of eq. (27)/(28)/(29), summed over n (no rigid
-    body), with the same modes as the pole–residue models (:func:`active_modes`):
+    body), with the same modes as the pole–residue models
+    (:func:`rollnoise.rotation.active_modes`):
     (frequency, direction, force_direction). For benchmarks and checks only."""
     frame, effects, moving = MODEL_SYSTEMS[check_models([model])[0]]
     r0 = float(modes.attrs["r0"])
@@ -398,8 +384,9 @@ def direct_contact_mobility(modes: xr.Dataset, speed_kmh: float, model: str, fre
         {s * v for v in stored for s in (1, -1)})
     total = 0
     for n in harmonics:
-        keep = active_modes(modes, n)
-        system = restrict_modes(rotation.modal_system(modes, n, frame, effects, damping), keep)
+        keep = rotation.active_modes(modes, n)
+        system = rotation.restrict_modes(rotation.modal_system(modes, n, frame, effects, damping),
+                                         keep)
         shifted = w + n * omega if moving else w
         dyn = system.dynamic_stiffness(0.0 if frame == "lagrangian" else omega, shifted)
         phi = contact_shape(modes, n)[keep]

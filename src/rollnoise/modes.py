@@ -10,9 +10,7 @@ and every modal matrix of −n is the complex conjugate of the stored +n one.
 
 from __future__ import annotations
 
-import multiprocessing
 import warnings
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import scipy.linalg as sla
@@ -22,6 +20,7 @@ import xarray as xr
 
 from rollnoise import datasets, fe
 from rollnoise.gauss import gauss_legendre
+from rollnoise.workers import fork_map
 
 LABELS = np.array(fe.COMPONENTS)
 RADIAL_TAGS = ("tread",)
@@ -225,50 +224,20 @@ def _harmonic_task(n: int, fmax: float, wheel: str, data=None):
     return count, f, parts, [str(w.message) for w in caught]
 
 
-def _single_blas_thread() -> None:
-    """Limit every loaded OpenBLAS (numpy's and scipy's copies) to one thread (worker
-    initialiser): with one process per core, BLAS threads only oversubscribe the cores (measured
-    on the wheelset: 236 s CPU and 189 s wall with 2 BLAS threads per worker, 101 s and 121 s
-    with 1). Best effort: libraries without the symbol are left alone."""
-    import ctypes
-
-    try:
-        with open("/proc/self/maps") as maps:
-            paths = {line.split()[-1] for line in maps if "openblas" in line.lower()}
-    except OSError:
-        return
-    names = ("scipy_openblas_set_num_threads64_", "scipy_openblas_set_num_threads",
-             "openblas_set_num_threads64_", "openblas_set_num_threads")
-    for path in paths:
-        try:
-            library = ctypes.CDLL(path)
-        except OSError:
-            continue
-        for name in names:
-            function = getattr(library, name, None)
-            if function is not None:
-                function(1)
-                break
-
-
 def _map_harmonics(task, harmonics, data, workers: int, *args) -> dict:
-    """{n: task(n, *args)} over the harmonics, in ``workers`` forked processes if > 1.
+    """{n: task(n, *args)} over the harmonics, in ``workers`` forked processes if > 1
+    (:func:`rollnoise.workers.fork_map`, one BLAS thread each: on the wheelset two BLAS threads
+    per worker cost 236 s CPU and 189 s wall, one 101 s and 121 s).
 
     Each harmonic is independent (its own factorisation, eigensolve and projections), so the
     parallel results are those of the serial loop. Workers inherit ``data`` = (mesh, mats) by
     fork (no copy) and return only the small modal arrays.
     """
-    serial = workers <= 1 or len(harmonics) <= 1
-    if serial or "fork" not in multiprocessing.get_all_start_methods():
-        return {n: task(n, *args, data) for n in harmonics}
     global _WORKER_DATA
     _WORKER_DATA = data
     try:
-        with ProcessPoolExecutor(min(workers, len(harmonics)),
-                                 mp_context=multiprocessing.get_context("fork"),
-                                 initializer=_single_blas_thread) as pool:
-            futures = {n: pool.submit(task, n, *args) for n in harmonics}
-            return {n: future.result() for n, future in futures.items()}
+        return dict(zip(harmonics, fork_map(task, [(n, *args) for n in harmonics], workers),
+                        strict=True))
     finally:
         _WORKER_DATA = None
 
