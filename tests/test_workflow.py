@@ -72,10 +72,12 @@ def test_every_job_logs_and_benchmarks(tiny_study):
 # campbell's "no critical speed" is the search limit + critical_speed_found mask, and
 # datasets.write refuses NaN unless a variable declares its meaning (missing_meaning): only
 # these declared gaps remain (bands outside the published CNOSSOS table; bands a DPRS grid
-# does not cover, in the per-grid convergence diagnostics).
+# does not cover, in the per-grid convergence diagnostics; the per-mode radiation efficiency
+# of the padding that gives every n of modes.nc the same mode count: no velocity, no σ).
 KNOWN_NON_FINITE: set[tuple[str, str]] = {
     ("contact_filter.nc", "cnossos_db"), ("contact_filter.nc", "dprs2d_level_db"),
-    ("contact_filter.nc", "dprs2d_running_db")}
+    ("contact_filter.nc", "dprs2d_running_db"), ("radiation.nc", "sigma_radial_mode"),
+    ("radiation.nc", "sigma_axial_mode")}
 
 
 def test_no_nan_or_inf_in_any_dataset(tiny_study):

@@ -189,7 +189,8 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     var = datasets.variable
 
     no_mode = "NaN: this n has no mode below fmax"
-    no_motion = "NaN: the mode has no normal velocity on this surface"
+    no_motion = ("NaN: the mode has no normal velocity on this surface (the padding of "
+                 "modes.nc, below_fmax = 0, has none anywhere)")
     nf_, nfm = ("n", "frequency"), ("n", "frequency", "mode")
     return xr.Dataset(
         {
