@@ -58,21 +58,28 @@ def job_times(log: Path) -> list[tuple[str, float]]:
     return out
 
 
-RESPONSE_LOG = re.compile(r"start-up ([\d.]+) s CPU; read ([\d.]+) s, mobility ([\d.]+) s, "
-                          r"response ([\d.]+) s, written ([\d.]+) s")
+JOB_LOG = re.compile(r"start-up ([\d.]+) s CPU, roughness and contact filter read in ([\d.]+) s")
+WHEEL_LOG = re.compile(r"read ([\d.]+) s, mobility ([\d.]+) s, response ([\d.]+) s, "
+                       r"written ([\d.]+) s")
 RESPONSE_PARTS = ("start-up (CPU)", "read", "wheel models", "response", "write")
 
 
-def response_parts(workdir: Path) -> tuple[int, list[float]]:
-    """(jobs, summed seconds per part of RESPONSE_PARTS) from the response jobs' own log lines
-    (logs/response/*.log): the CPU spent before the script's first line (interpreter,
-    Snakemake's preamble, imports), then the wall time of each step."""
-    sums, jobs = [0.0] * len(RESPONSE_PARTS), 0
+def response_parts(workdir: Path) -> tuple[int, int, list[float]]:
+    """(jobs, wheels, summed seconds per part of RESPONSE_PARTS) from the response jobs' own log
+    lines (logs/response/*.log): the CPU spent before the script's first line (interpreter,
+    Snakemake's preamble, imports), then the wall time of each step, summed over the wheels of
+    each job (the shared roughness and contact-filter reads count as read)."""
+    sums, jobs, wheels = [0.0] * len(RESPONSE_PARTS), 0, 0
     for path in (workdir / "logs" / "response").glob("*.log"):
-        if match := RESPONSE_LOG.search(path.read_text()):
+        text = path.read_text()
+        if match := JOB_LOG.search(text):
             jobs += 1
-            sums = [a + float(b) for a, b in zip(sums, match.groups(), strict=True)]
-    return jobs, sums
+            sums[0] += float(match.group(1))
+            sums[1] += float(match.group(2))
+        for match in WHEEL_LOG.finditer(text):
+            wheels += 1
+            sums[1:] = [a + float(b) for a, b in zip(sums[1:], match.groups(), strict=True)]
+    return jobs, wheels, sums
 
 
 def peak_rss(workdir: Path) -> list[tuple[float, str]]:
@@ -133,10 +140,10 @@ def main() -> int:
     print("five most expensive rules (job wall time summed over jobs, Snakemake log):")
     for rule, times in ranked[:5]:
         print(f"  {rule:40s} {sum(times):8.0f} s  ({len(times)} jobs, longest {max(times):.0f} s)")
-    count, parts = response_parts(clone)
+    count, wheels, parts = response_parts(clone)
     if count:
         summed = sum(per_rule.get("response", []))
-        print(f"response jobs ({count}), summed: " + ", ".join(
+        print(f"response jobs ({count}, {wheels} wheel-speeds), summed: " + ", ".join(
             f"{name} {value:.0f} s" for name, value in zip(RESPONSE_PARTS, parts, strict=True))
             + f"; the rest of their {summed:.0f} s in Snakemake's log ({summed - sum(parts):.0f}"
             " s) is process launch and exit, waiting for a core and the log's 1 s resolution")

@@ -27,7 +27,7 @@ def test_second_checkout_reuses_cached_results(tmp_path):
     checked = [("matrices", "results/straight_web/matrices.nc", "straight_web"),
                ("modes", "results/straight_web/modes.nc", "straight_web")]
     assert "response" in _cached_rules(first)
-    checked.append(("response", "results/straight_web/response/100.nc", "straight_web_100"))
+    checked.append(("response", "results/straight_web/response/100.nc", "100"))
     # (--cache takes optional rule names: targets go first)
     args = (*(path for _, path, _ in checked), "-c2", "--cache", "--configfile", TINY)
     snakemake(first, *args, SNAKEMAKE_OUTPUT_CACHE=str(cache))

@@ -79,8 +79,10 @@ def fresh_repo(tmp_path_factory):
 
 
 def _wheel_model_jobs(jobs, wheel, kind):
-    """Jobs of rule ``kind`` (mobility or response, or their study_ variants) of ``wheel``."""
-    return [j for j in jobs if j.rule.endswith(kind) and j.wildcards.get("wheel") == wheel]
+    """Jobs of rule ``kind`` (mobility or response, or their study_ variants) that evaluate the
+    wheel models of ``wheel`` (a main-study response job does so for every study wheel)."""
+    return [j for j in jobs if j.rule.endswith(kind)
+            and any(p.split("/")[-3] == wheel for p in j.output)]
 
 
 @pytest.mark.workflow
@@ -98,8 +100,17 @@ def test_rigid_body_from_the_wheelset_mesh_is_an_input_of_the_wheels_models(fres
     for kind in ("mobility", "response"):
         [wheel] = _wheel_model_jobs(jobs, "straight_web", kind)
         assert "results/wheelset/rigid_body.nc" in wheel.input, kind
-        [free] = _wheel_model_jobs(jobs, "wheelset", kind)
-        assert not any("rigid_body" in p for p in free.input), kind
+    [free] = _wheel_model_jobs(jobs, "wheelset", "mobility")
+    assert not any("rigid_body" in p for p in free.input)
+    # a main-study response job serves every study wheel at its speed: with the free wheelset
+    # alone it reads no rigid body
+    (fresh_repo / "rb_wheelset.yaml").write_text(
+        "study:\n  wheels: [wheelset]\n  speeds_kmh: [350]\n")
+    jobs = dry_run(fresh_repo, "results/wheelset/response/350.nc", "--configfile",
+                   "config/config.yaml", "rb_wheelset.yaml")
+    [free] = _wheel_model_jobs(jobs, "wheelset", "response")
+    assert free.output == ["results/wheelset/response/350.nc"]
+    assert not any("rigid_body" in p for p in free.input)
     # explicit config values override the mesh: no rigid_body job, no such input
     (fresh_repo / "rb_override.yaml").write_text(
         "wheelset_rigid_body:\n  mass: 1300.0\n  roll_inertia: 500.0\n")

@@ -270,6 +270,8 @@ def test_every_stage_rule_takes_its_params_from_the_slices():
     from rollnoise.slices import SLICES
 
     text = "\n".join(p.read_text() for p in (ROOT / "workflow/rules").glob("*.smk"))
-    used = re.findall(r"config_slice=(.*),", text)
-    assert used and all(re.fullmatch(r'stage_slice\("(\w+)"\)', u) for u in used), used
-    assert {re.fullmatch(r'stage_slice\("(\w+)"\)', u).group(1) for u in used} == set(SLICES)
+    # config_slice: the job's wheel; config_slices: per wheel of a job over several wheels
+    used = re.findall(r"config_slices?=(.*),", text)
+    form = r'stage_slices?\("(\w+)"(?:, \w+)?\)'
+    assert used and all(re.fullmatch(form, u) for u in used), used
+    assert {re.fullmatch(form, u).group(1) for u in used} == set(SLICES)

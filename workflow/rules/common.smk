@@ -39,6 +39,12 @@ def stage_slice(stage):
     return lambda w: SLICES[stage](job_config(w), getattr(w, "wheel", None))
 
 
+def stage_slices(stage, wheels):
+    """params.config_slices of a job over several wheels (``wheels(w)``): the stage's slice
+    of each."""
+    return lambda w: {wheel: SLICES[stage](job_config(w), wheel) for wheel in wheels(w)}
+
+
 def stage_file(stage, w, wheel=None, speed=None):
     """The file of ``stage`` a job reads: its variant's where the variant changes the stage,
     else the main study's (rollnoise.studies.StudyPlan.path)."""
@@ -115,11 +121,17 @@ def speed_label(speed):
 
 
 
+def rigid_body_file(w, wheel):
+    """The wheelset's rigid_body.nc if the wheel models of ``wheel`` take its mass or roll
+    inertia from the wheelset mesh (config values null), else None."""
+    source = rigid_body_mesh_wheel(job_config(w), wheel)
+    return stage_file("rigid_body", w, source) if source else None
+
+
 def rigid_body_input(w):
-    """{rigid_body: the wheelset's rigid_body.nc} if the wheel models of the job's wheel take
-    its mass or roll inertia from the wheelset mesh (config values null), else {}."""
-    source = rigid_body_mesh_wheel(job_config(w), w.wheel)
-    return {"rigid_body": stage_file("rigid_body", w, source)} if source else {}
+    """{rigid_body: rigid_body_file of the job's wheel}, or {} if it reads none."""
+    path = rigid_body_file(w, w.wheel)
+    return {"rigid_body": path} if path else {}
 
 
 def mobility_outputs():
@@ -171,6 +183,29 @@ def radiation_input(w):
     conf = job_config(w)
     return (conf["radiation"].get("table")
             or stage_file("radiation", w, radiation_wheel(conf, w.wheel)))
+
+
+def response_wheels(w):
+    """The wheels of a response job: every wheel of the study at the job's speed (rule
+    response: one process start-up serves them all), or the one wheel of a variant's job
+    (rule study_response: a variant recomputes only the wheels it changes)."""
+    return [w.wheel] if hasattr(w, "wheel") else list(WHEELS)
+
+
+def response_job_files(w):
+    """params.files of a response job: per wheel its modes.nc and rigid_body.nc (or None)."""
+    return {wheel: {"modes": stage_file("modes", w, wheel),
+                    "rigid_body": rigid_body_file(w, wheel)} for wheel in response_wheels(w)}
+
+
+def response_job_inputs(w):
+    """The datasets of a response job: its wheels' modes and rigid bodies, contact filter and
+    roughness (the files of response_job_files, so that each is a dependency)."""
+    files = response_job_files(w).values()
+    return {"modes": [f["modes"] for f in files],
+            "rigid_body": sorted({f["rigid_body"] for f in files if f["rigid_body"]}),
+            "contact_filter": stage_file("contact_filter", w),
+            "roughness": stage_file("roughness", w)}
 
 
 def response_inputs(w):

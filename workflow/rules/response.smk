@@ -4,19 +4,20 @@
 
 
 rule response:
+    # one job per speed for every wheel of the study (named outputs, one per wheel): the
+    # wheels share one process start-up, ~1 s against 1-2 s of computing per wheel
     input:
-        unpack(rigid_body_input),
-        modes=stage_input("modes"),
-        contact_filter=stage_input("contact_filter"),
-        roughness=stage_input("roughness"),
+        unpack(response_job_inputs),
         code=code_of("scripts/response.py"),
     output:
-        f"{RESULTS}/{{wheel}}/response/{{speed}}.nc",
+        **{wheel: f"{RESULTS}/{wheel}/response/{{speed}}.nc" for wheel in WHEELS},
     params:
-        config_slice=stage_slice("response"),
+        wheels=response_wheels,
+        files=response_job_files,
+        config_slices=stage_slices("response", response_wheels),
     cache: True
     log:
-        "logs/response/{wheel}_{speed}.log",
+        "logs/response/{speed}.log",
     script:
         "../scripts/response.py"
 

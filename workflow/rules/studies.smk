@@ -52,7 +52,7 @@ use rule contact_filter as study_contact_filter with:
     output: study_output("contact_filter")
     log: study_log("contact_filter")
 
-use rule response as study_response with:
+use rule response as study_response with:   # one job per (wheel, speed) the variant changes
     output: study_output("response")
     log: study_log("response")
 

@@ -1,0 +1,46 @@
+"""Granularity of the response stage (workflow/rules/response.smk): the main study runs one job
+per speed for all its wheels (one process start-up for the wheels); a study variant runs one
+job per wheel and speed that it changes, so that a variant of one wheel computes that wheel
+only. Dry runs of the default config in a copy of the repository."""
+
+from __future__ import annotations
+
+import pytest
+
+from workflow_helpers import copy_repo, dry_run
+
+pytestmark = pytest.mark.workflow
+
+WHEELS = ("straight_web", "curved_web", "wheelset")
+
+
+@pytest.fixture(scope="module")
+def repo(tmp_path_factory):
+    return copy_repo(tmp_path_factory.mktemp("response_jobs_repo"))
+
+
+def test_one_main_study_response_job_per_speed_serves_every_wheel(repo):
+    targets = [f"results/{w}/response/{v}.nc" for w in WHEELS for v in (80, 350)]
+    jobs = [j for j in dry_run(repo, *targets) if j.rule == "response"]
+    assert sorted(j.wildcards["speed"] for j in jobs) == ["350", "80"]
+    for job in jobs:
+        speed = job.wildcards["speed"]
+        assert sorted(job.output) == sorted(f"results/{w}/response/{speed}.nc" for w in WHEELS)
+        assert sorted(p for p in job.input if p.endswith("modes.nc")) == \
+            sorted(f"results/{w}/modes.nc" for w in WHEELS)
+        assert job.log == [f"logs/response/{speed}.log"]
+
+
+def test_a_variant_of_one_wheel_computes_that_wheel_only(repo):
+    studies = repo / "one_wheel_studies"
+    studies.mkdir(exist_ok=True)
+    (studies / "web.tsv").write_text(
+        "variant\twheel.straight_web.dimensions.web_thickness\nthin\t0.022\n")
+    (repo / "one_wheel_studies.yaml").write_text("studies_dir: one_wheel_studies\n")
+    jobs = dry_run(repo, "results/studies/web/thin/straight_web/swl.nc", "--configfile",
+                   "config/config.yaml", "one_wheel_studies.yaml")
+    responses = [j for j in jobs if j.rule.endswith("response")]
+    assert responses and {j.rule for j in responses} == {"study_response"}
+    assert {j.wildcards["wheel"] for j in responses} == {"straight_web"}
+    assert all(j.output == [f"results/studies/web/thin/straight_web/response/"
+                            f"{j.wildcards['speed']}.nc"] for j in responses)
