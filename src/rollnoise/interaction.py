@@ -39,15 +39,24 @@ are both relative to the same real normal shapes ψ (tilde form: ũ_r, ũ_z are 
 the coherent sum is a sum of modal amplitudes. Point values use the physical shape φ_p
 (modes.point_shape, conj for −n) instead of Γ: G_r |φ_pᵀ q̇|².
 
-Kernel. Per model group (models with identical poles and residues share it) and frequency
-chunk, batched over all signed harmonics: the Cauchy matrix P = 1/(iω − λ_k) of every distinct
-pole (each n with its own poles: the modes below fmax) gives the wheel mobility and eq. (30);
-the modal weights c = P ∘ (F lᵀ) times the residues projected once through the joint factor of
-the two surface Gram matrices and the two point shapes (:func:`joint_gram_factor`: one
-projection serves the radial and the axial quadratic form) give Q = c @ (r Φ) per harmonic; the
-mean squares are weighted sums of |Q|², integrated into bands by the sparse energy-conserving
-weights of :mod:`rollnoise.bands`. With ``keep_modal`` the band cross-spectral matrices of q̇
-(for the modal radiation resistance) are accumulated as well.
+Kernel. Per model group (models with identical poles and residues share it), batched over all
+signed harmonics: the Cauchy matrix P = 1/(iω − λ_k) of every distinct pole (each n with its
+own poles: the modes below fmax; uncoupled modes in the second-order pair form) gives the wheel
+mobility and eq. (30); the modal weights c = P ∘ (F lᵀ) times the residues projected once
+through the joint factor of the two surface Gram matrices and the two point shapes
+(:func:`joint_gram_factor`: one projection serves the radial and the axial quadratic form)
+give Q = c @ (r Φ) per harmonic. The nodes are taken in windows of consecutive nodes (the rule
+is sorted). A pole whose kernel is singular outside the Bernstein ellipse of parameter ρ about
+a window (``FAR_RHO``; most poles, for most windows) is a smooth function of ω there: its
+contributions Σ_far P_k C_k to the mobility and H_tj = Σ_far P_k l_kj (r Φ)_k to each term's
+transfer are evaluated at ``FAR_ORDER`` = p Chebyshev points of the window and interpolated to
+its nodes (error ~ ρ^−p, about 1e-12 relative on the real wheels), so that
+Q_t = Σ_j (F iω)_j H_tj + the near poles' c @ (r Φ); where that costs more than evaluating
+every pole (few poles or columns), and with ``keep_modal``, every pole is evaluated at every
+node. The mean squares are weighted sums of |Q|² (one sparse product for all terms), integrated
+into bands by the sparse energy-conserving weights of :mod:`rollnoise.bands` (the
+rotating-frame model's shifted bands of every harmonic at once). With ``keep_modal`` the band
+cross-spectral matrices of q̇ (for the modal radiation resistance) are accumulated as well.
 """
 
 from __future__ import annotations
@@ -56,6 +65,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse
 import xarray as xr
 
 from rollnoise import bands, contact, mobility, quadrature, rail, rotation, roughness, track
@@ -237,12 +247,15 @@ def _model_groups(mob: xr.Dataset, models: Sequence[str]) -> list[list[str]]:
     """Models with bit-identical poles and residues (moving_load and its rotating-frame twin)
     share one kernel evaluation; they differ only in velocity factor and band assignment."""
     groups: list[list[str]] = []
+    if len(models) < 2:
+        return [list(models)]
+    position = {str(m): i for i, m in enumerate(mob["model"].values)}
+    arrays = [mob[v].transpose("model", ...).values
+              for v in ("poles", "modal_residue", "force_residue", "contact_residue")]
     for model in models:
-        sel = mob.sel(model=model)
         for group in groups:
-            ref = mob.sel(model=group[0])
-            if all(np.array_equal(sel[v].values, ref[v].values)
-                   for v in ("poles", "modal_residue", "force_residue", "contact_residue")):
+            i, j = position[model], position[group[0]]
+            if all(np.array_equal(a[i], a[j]) for a in arrays):
                 group.append(model)
                 break
         else:
@@ -272,9 +285,13 @@ class GroupKernel:
     ``term_slices`` of ``left`` (2, term pole) (force residues) and ``term_poles`` (term pole,)
     the index of each into ``poles`` (None: the identity); per term ``proj_res[t]`` (pole,
     column) = r Φ, ``right[t]`` (pole, mode) or None, ``surface_weights[t]`` (column, 2) of
-    the joint Gram factor. ``term_of`` (signed n,) maps harmonics to terms; ``incoherent`` /
-    ``coherent`` (|n|, term) sum the terms' powers per |n| for eq. (33) / eq. (35) (same-term
-    pairs), ``coherent_pairs`` [(|n| index, term, term)] the eq. (35) pairs of different terms.
+    the joint Gram factor; ``power_weights`` (sparse, term × 4, column of every term) sums the
+    squared columns side by side into the terms' powers (:func:`_power_weights`). ``term_of``
+    (signed n,) maps harmonics to terms; ``incoherent`` / ``coherent`` (|n|, term) sum the
+    terms' powers per |n| for eq. (33) / eq. (35) (same-term pairs), ``coherent_pairs``
+    [(|n| index, term, term)] the eq. (35) pairs of different terms. ``singular`` (pole, 2):
+    the frequencies ω (rad/s, complex) where each pole's kernel is singular, −iλ and −iλ'/α
+    (NaN: none).
     """
 
     poles: np.ndarray
@@ -291,6 +308,19 @@ class GroupKernel:
     incoherent: np.ndarray
     coherent: np.ndarray
     coherent_pairs: list
+    singular: np.ndarray
+    power_weights: object
+
+    @property
+    def column_slices(self) -> list[slice]:
+        """Each term's columns among all terms' columns side by side."""
+        ends = np.cumsum([0] + [r.shape[1] for r in self.proj_res])
+        return [slice(a, b) for a, b in zip(ends[:-1], ends[1:], strict=True)]
+
+    @property
+    def term_pole_index(self) -> np.ndarray:
+        """The index into ``poles`` of every term pole (column of ``left``)."""
+        return np.arange(self.poles.size) if self.term_poles is None else self.term_poles
 
 
 #: relative size of r_a l_aᵀ + r_b l_bᵀ below which a pole pair is one uncoupled mode
@@ -329,8 +359,9 @@ def _active_terms(mob: xr.Dataset, model: str, signed):
     sel = mob.sel(model=model).sel(n=signed)
     count = (sel["pole_count"].values if "pole_count" in sel
              else np.full(len(signed), mob.sizes["pole"]))
-    names = ("poles", "modal_residue", "force_residue", "contact_residue")
-    terms = [[sel[v].values[k, :c] for v in names] for k, c in enumerate(count)]
+    values = [sel[v].values for v in ("poles", "modal_residue", "force_residue",
+                                      "contact_residue")]
+    terms = [[v[k, :c] for v in values] for k, c in enumerate(count)]
     for t in terms:
         t[3] = t[3].reshape(-1, 4)
     pairs = [second_order_pairs(*t) for t in terms]
@@ -391,18 +422,244 @@ def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surfac
     incoherent, coherent, pairs = _harmonic_sums(term_of, signed, n_abs)
     flat = np.concatenate(blocks, axis=-1)
     paired = flat.ndim == 2
+    weights = [surface_weights[abs(signed[term_of.index(t)])] for t in range(len(distinct))]
+    poles = flat[0] if paired else flat
+    singular = np.full((poles.size, 2), np.nan, complex)
+    singular[:, 0] = -1j * poles
+    if paired:
+        scale = flat[2].real
+        with np.errstate(divide="ignore", invalid="ignore"):
+            singular[:, 1] = np.where(scale != 0, -1j * flat[1] / scale, np.nan)
     return GroupKernel(
-        poles=flat[0] if paired else flat, partner=flat[1] if paired else None,
+        poles=poles, partner=flat[1] if paired else None,
         partner_scale=flat[2].real if paired and not np.all(flat[2] == 1) else None,
         contact=np.concatenate(block_contact),
         left=np.concatenate([t[1] for t in distinct], axis=1),
         term_slices=[slice(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True)],
         term_poles=None if np.array_equal(term_poles, np.arange(starts[-1])) else term_poles,
         proj_res=[t[2] for t in distinct], right=[t[3] for t in distinct] if keep_modal else None,
-        surface_weights=[surface_weights[abs(signed[term_of.index(t)])]
-                         for t in range(len(distinct))],
+        surface_weights=weights, power_weights=_power_weights(weights),
         term_of=np.array(term_of), incoherent=incoherent, coherent=coherent,
-        coherent_pairs=pairs)
+        coherent_pairs=pairs, singular=singular)
+
+
+def cauchy_matrix(kern: GroupKernel, frequency, columns=None) -> np.ndarray:
+    """P (freq, pole) = 1/(iω − λ) of the kernel's poles ``columns`` (index array, None: all),
+    or 1/((iω − λ)(α iω − λ')) of pole pairs (:class:`GroupKernel`)."""
+    iw = 2j * np.pi * np.asarray(frequency, dtype=float)
+    take = (lambda v: v) if columns is None else (lambda v: v[columns])
+    kernel = np.subtract(iw[:, None], take(kern.poles)[None, :])
+    if kern.partner is not None and kern.partner_scale is None:
+        kernel *= iw[:, None] - take(kern.partner)[None, :]
+    elif kern.partner is not None:
+        kernel *= np.multiply.outer(iw, take(kern.partner_scale)) - take(kern.partner)[None, :]
+    return np.reciprocal(kernel, out=kernel)
+
+
+#: Chebyshev points of the far-pole interpolant of a window
+FAR_ORDER = 12
+#: a pole is far from a window [a, b] when its kernel's singularities lie outside the
+#: Bernstein ellipse of parameter FAR_RHO about [a, b]: the interpolation error is ~ FAR_RHO^−p
+FAR_RHO = 10.0
+#: nodes per window (consecutive nodes; the rule's nodes are sorted)
+WINDOW_NODES = 384
+
+
+def chebyshev_matrix(x, order: int) -> np.ndarray:
+    """L (x, order): the values at x ∈ [−1, 1] of the polynomial of degree order − 1 through
+    the Chebyshev points x_j = cos((2j + 1)π/2p) (barycentric form, weights (−1)^j sin(...)),
+    L @ f(x_j) ≈ f(x); a node on a point takes its value."""
+    theta = (2 * np.arange(order) + 1) * np.pi / (2 * order)
+    points, weights = np.cos(theta), (-1.0) ** np.arange(order) * np.sin(theta)
+    diff = np.asarray(x, dtype=float)[:, None] - points[None, :]
+    hit = diff == 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = weights / diff
+    on = hit.any(axis=1)
+    out[on] = hit[on]
+    return out / out.sum(axis=1, keepdims=True)
+
+
+def ellipse_parameter(z, lower: float, upper: float) -> np.ndarray:
+    """ρ of the Bernstein ellipse about [lower, upper] through each point z (complex; NaN: ∞):
+    ρ = |x ± √(x² − 1)| (the larger), x = (z − centre)/half-width."""
+    z = np.asarray(z, dtype=complex)
+    x = (z - 0.5 * (lower + upper)) / (0.5 * (upper - lower))
+    root = np.sqrt(x * x - 1.0)
+    rho = np.maximum(np.abs(x + root), np.abs(x - root))
+    return np.where(np.isnan(z), np.inf, rho)
+
+
+@dataclass(frozen=True)
+class FarPart:
+    """The far poles' part of a window, at its Chebyshev points: Σ_far P_k C_k (point, 4) (the
+    contact mobility without its factor iω) and, per force direction j, the projected transfer
+    H_tj = Σ_far P_k l_kj (r Φ)_k of every term (direction × point, term × column) in the real
+    form of :func:`real_product_matrix`; ``lower``/``upper``: the window (Hz)."""
+
+    contact: np.ndarray
+    transfer: np.ndarray
+    lower: float
+    upper: float
+
+    def weights(self, frequency) -> np.ndarray:
+        """The interpolation weights (node, point) of the nodes ``frequency`` (Hz)."""
+        x = (2 * np.asarray(frequency) - (self.lower + self.upper)) / (self.upper - self.lower)
+        return chebyshev_matrix(x, self.contact.shape[0])
+
+    def contact_at(self, weights) -> np.ndarray:
+        """Σ_far P_k C_k (node, 4) at the nodes of ``weights``."""
+        return (weights @ self.contact.view(float)).view(complex)
+
+    def velocity_at(self, weights, force) -> np.ndarray:
+        """q_far = Σ_j f_j (L H_j) (node, term × column) for the forces ``force`` (node, 2)
+        (f_c iω): the coefficients f_j L_i times the points' transfers, one real product."""
+        coefficients = (force[:, :, None] * weights[:, None, :]).reshape(len(force), -1)
+        return (coefficients.view(float) @ self.transfer).view(complex)
+
+
+def real_product_matrix(a: np.ndarray) -> np.ndarray:
+    """B (2k, 2m) real with x.view(float) @ B = (x @ a).view(float) for complex x (…, k) and
+    a (k, m): rows (re, im) of each x_k, columns (re, im) of each output."""
+    k, m = a.shape
+    out = np.empty((k, 2, m, 2))
+    out[:, 0, :, 0] = a.real
+    out[:, 0, :, 1] = a.imag
+    out[:, 1, :, 0] = -a.imag
+    out[:, 1, :, 1] = a.real
+    return out.reshape(2 * k, 2 * m)
+
+
+def far_part(kern: GroupKernel, far: np.ndarray, lower: float, upper: float,
+             order: int = FAR_ORDER) -> FarPart:
+    """:class:`FarPart` of the poles ``far`` (bool, pole) on the window [lower, upper] (Hz)."""
+    theta = (2 * np.arange(order) + 1) * np.pi / (2 * order)
+    points = 0.5 * (lower + upper) + 0.5 * (upper - lower) * np.cos(theta)
+    p = cauchy_matrix(kern, points) * far[None, :]
+    weighted = (kern.left[:, None, :] * p[:, kern.term_pole_index][None, :, :]
+                ).reshape(2 * order, -1)                         # (direction × point, pole)
+    transfer = np.concatenate([weighted[:, part] @ res for part, res in
+                               zip(kern.term_slices, kern.proj_res, strict=True)], axis=1)
+    return FarPart(p @ kern.contact, real_product_matrix(transfer), lower, upper)
+
+
+def near_poles(kern: GroupKernel, lower: float, upper: float, rho: float = FAR_RHO
+               ) -> np.ndarray:
+    """The poles (bool) whose kernel has a singularity inside the Bernstein ellipse of
+    parameter ``rho`` about [lower, upper] (Hz): evaluated directly on that window."""
+    scale = 2 * np.pi
+    return (ellipse_parameter(kern.singular, scale * lower, scale * upper) < rho).any(axis=1)
+
+
+def _use_far(kern: GroupKernel, near: np.ndarray, nodes: int, order: int = FAR_ORDER) -> bool:
+    """Whether interpolating the far poles is cheaper than evaluating them (complex products
+    per window: the far part costs its points' products and the interpolation)."""
+    index = kern.term_pole_index
+    sizes = np.array([r.shape[1] for r in kern.proj_res])             # columns per term
+    per_pole = np.repeat(sizes, [part.stop - part.start for part in kern.term_slices]) + 4
+    direct = nodes * (per_pole.sum() + 4 * kern.poles.size)
+    near_terms = near[index]
+    near_cost = nodes * (per_pole[near_terms].sum() + 4 * np.count_nonzero(near))
+    far_cost = order * (2 * per_pole.sum() + 4 * kern.poles.size) \
+        + nodes * order * 2 * (sizes.sum() + 2)
+    return not near_terms.all() and near_cost + far_cost < direct
+
+
+def _window_poles(kern: GroupKernel, frequency, keep_modal: bool, size: int = WINDOW_NODES
+                  ) -> list[tuple[slice, np.ndarray]]:
+    """Windows of ``size`` consecutive nodes and the poles evaluated directly on each
+    (:func:`near_poles` where :func:`_use_far`, else all); consecutive windows with all poles
+    direct merged into one."""
+    out = []
+    for a in range(0, frequency.size, size):
+        window = slice(a, min(a + size, frequency.size))
+        f_w = frequency[window]
+        near = np.ones(kern.poles.size, bool)
+        if not keep_modal and f_w.size > FAR_ORDER and f_w[-1] > f_w[0]:
+            trial = near_poles(kern, f_w[0], f_w[-1])
+            if _use_far(kern, trial, f_w.size):
+                near = trial
+        if out and near.all() and out[-1][1].all():
+            out[-1] = (slice(out[-1][0].start, window.stop), near)
+        else:
+            out.append((window, near))
+    return out
+
+
+def chunk_responses(kern: GroupKernel, frequency, y_track, inv_mass, keep_modal: bool = False,
+                    chunk: int = 10000, max_elements: int = 131_072):
+    """Per chunk of consecutive nodes: (slice, contact forces f_c (node, 2), projected modal
+    velocities q (term, node, column), modal velocities h [term](node, mode) or None).
+
+    Windows of ``WINDOW_NODES`` nodes; in each, the poles near the window
+    (:func:`near_poles`) are evaluated at every node, the others through their
+    :class:`FarPart` (with ``keep_modal`` or where it does not pay, :func:`_use_far`, every pole
+    directly). ``y_track`` (node, 2, 2): rail plus contact mobility."""
+    frequency = np.asarray(frequency, dtype=float)
+    index = kern.term_pole_index
+    column_slices = kern.column_slices
+    columns = column_slices[-1].stop
+    for window, near in _window_poles(kern, frequency, keep_modal):
+        f_w = frequency[window]
+        far = None if near.all() else far_part(kern, ~near, f_w[0], f_w[-1])
+        near_cols = np.flatnonzero(near)
+        near_terms = near[index]
+        position = np.cumsum(near) - 1
+        term_cols = position[index[near_terms]]              # near term poles in near_cols
+        counts = [np.count_nonzero(near_terms[part]) for part in kern.term_slices]
+        offsets = np.cumsum([0] + counts)
+        active = [t for t, k in enumerate(counts) if k]
+        if far is None:
+            residues, left, contact = kern.proj_res, kern.left, kern.contact
+        else:
+            residues = [res[near_terms[part]] for part, res in
+                        zip(kern.term_slices, kern.proj_res, strict=True)]
+            left, contact = kern.left[:, near_terms], kern.contact[near_cols]
+        width = max(near_cols.size, columns)
+        rows = int(max(64, min(chunk, max_elements // width)))
+        for start in range(window.start, window.stop, rows):
+            sl = slice(start, min(start + rows, window.stop))
+            f = frequency[sl]
+            iw = 2j * np.pi * f
+            p = cauchy_matrix(kern, f, None if far is None else near_cols)
+            y_w = p @ contact
+            if far is not None:
+                weights = far.weights(f)
+                y_w += far.contact_at(weights)
+            y_w = y_w * iw[:, None] + inv_mass[None, :] / iw[:, None]
+            fc = contact_forces(f, y_w.reshape(-1, 2, 2), y_track[sl], 0.0)
+            # modal weights c = P ∘ (l·(−f_c) iω) (sign irrelevant), then q̇ = c @ (r Φ) per term
+            g = fc * iw[:, None]
+            c = g @ left
+            c *= p if (kern.term_poles is None and far is None) else p[:, term_cols]
+            # far poles: q_t = Σ_j (f_c iω)_j H_tj; near poles: c @ (r Φ) per term
+            q = (np.empty((f.size, columns), complex) if far is None
+                 else far.velocity_at(weights, g))
+            for t in active:
+                near_q = c[:, offsets[t]:offsets[t + 1]] @ residues[t]
+                if far is None:
+                    q[:, column_slices[t]] = near_q
+                else:
+                    q[:, column_slices[t]] += near_q
+            h = ([c[:, part] @ kern.right[t] for t, part in enumerate(kern.term_slices)]
+                 if keep_modal else None)
+            yield sl, fc, q, h
+
+
+def _power_weights(surface_weights):
+    """W (sparse, term × 4, Σ_t columns_t): W @ |q|ᵀ² are the terms' mean-square densities
+    (radial, axial, contact, web_centre) of their columns side by side (:func:`_column_power`
+    of each)."""
+    rows, cols, data, start = [], [], [], 0
+    for t, w in enumerate(surface_weights):
+        width = w.shape[0]
+        r, c = np.meshgrid(np.arange(width), np.arange(2), indexing="ij")
+        rows += [start + r.ravel(), start + width + np.arange(2)]
+        cols += [4 * t + c.ravel(), 4 * t + 2 + np.arange(2)]
+        data += [w.ravel(), np.ones(2)]
+        start += width + 2
+    return scipy.sparse.csr_matrix((np.concatenate(data), (np.concatenate(cols),
+                                    np.concatenate(rows))), shape=(4 * len(surface_weights), start))
 
 
 def _column_power(q: np.ndarray, surface_weights: np.ndarray) -> np.ndarray:
@@ -512,6 +769,8 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     else:                            # dense per chunk (one band per node)
         def band_matrix(shift, sl):
             return quad.band_weights(lower, upper, shift, sl)
+    y_track = y_rail + y_contact
+    harmonic_index = [n_abs.index(abs(n)) for n in signed]
     for group in _model_groups(mob, models):
         kern = _group_kernel(mob, group[0], signed, n_abs, projection, surface_weights,
                              keep_modal)
@@ -520,36 +779,22 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
         # shifted band assignment (rotating-frame models): the shift of each signed n (Hz)
         shifted = {m: [o / (2 * np.pi) for o in offsets[m]] for m in group
                    if np.any(offsets[m] != 0)}
-        rows = int(max(64, min(chunk, max_elements // kern.left.shape[1])))
-        for start in range(0, nf, rows):
-            sl = slice(start, min(start + rows, nf))
+        chunks = chunk_responses(kern, frequency, y_track, inv_mass, keep_modal, chunk,
+                                 max_elements)
+        for sl, fc, q, h in chunks:
             f = frequency[sl]
-            iw = 2j * np.pi * f
             g = density[sl]
             w0 = band_matrix(0.0, sl)
-            # P = 1/(iω − λ) of the distinct poles, or 1/((iω − λ)(iω − λ')) of pole pairs
-            kernel = np.subtract(iw[:, None], kern.poles[None, :])
-            if kern.partner is not None and kern.partner_scale is None:
-                kernel *= iw[:, None] - kern.partner[None, :]
-            elif kern.partner is not None:
-                kernel *= np.multiply.outer(iw, kern.partner_scale) - kern.partner[None, :]
-            np.reciprocal(kernel, out=kernel)
-            y_w = (kernel @ kern.contact) * iw[:, None] + inv_mass[None, :] / iw[:, None]
-            fc = contact_forces(f, y_w.reshape(-1, 2, 2), y_rail[sl], y_contact[sl])
             f2 = np.abs(fc) ** 2
             if rail is not None:     # ∫⟨v²⟩dx = ω²|F|²∫|α|²dx per direction (rollnoise.rail)
                 drive = f2 if rail.shape[-1] == 2 else f2[:, [0, 1, 0]]   # sleepers: vertical
                 rail_band = w0 @ (drive * (g * np.square(2 * np.pi * f))[:, None]
                                   * rail_integral[sl])
             f2 = w0 @ np.concatenate([f2 * g[:, None], f2], axis=1)        # (band, 4)
-            # modal weights c = P ∘ (l·(−f_c) iω) (sign irrelevant), then q̇ = c @ (r Φ) per term
-            c = (fc * iw[:, None]) @ kern.left                              # (freq, term pole)
-            c *= kernel if kern.term_poles is None else kernel[:, kern.term_poles]
-            q = [c[:, part] @ kern.proj_res[t] for t, part in enumerate(kern.term_slices)]
-            power = np.stack([_column_power(qt, w) for qt, w in
-                              zip(q, kern.surface_weights, strict=True)])   # (term, freq, 4)
-            h = ([c[:, part] @ kern.right[t] for t, part in enumerate(kern.term_slices)]
-                 if keep_modal else None)                                   # (freq, mode) each
+            square = np.square(q.real.T)
+            square += np.square(q.imag.T)
+            power = (kern.power_weights @ square).reshape(-1, 4, f.size).transpose(0, 2, 1)
+            q = [q[:, part] for part in kern.column_slices]
             for m in group:
                 i = index[m]
                 force[i] += f2[:, :2]
@@ -566,36 +811,58 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                     point[:, i] += per[..., 2:]
                 else:                          # velocity i(ω + offset) q̇, assigned to ω + offset
                     omega = 2 * np.pi * f
-                    for k, n in enumerate(signed):
-                        scale = ((omega + offsets[m][k]) / omega) ** 2
-                        pw = power[kern.term_of[k]] * scale[:, None]
-                        per = band_matrix(shifted[m][k], sl) @ np.concatenate(
-                            [pw * g[:, None], pw], axis=1)
-                        j = n_abs.index(abs(n))
-                        ms[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., :2]
-                        point[:, i, j] += per.reshape(nb, 2, 4).transpose(1, 0, 2)[..., 2:]
+                    scale = np.square((omega[None, :] + offsets[m][:, None]) / omega[None, :])
+                    pw = power[kern.term_of] * scale[:, :, None]            # (signed n, F, 4)
+                    per = _shifted_band_sums(quad, lower, upper, shifted[m], sl, np.concatenate(
+                        [pw * g[None, :, None], pw], axis=2), band_matrix)  # (signed n, band, 8)
+                    per = per.reshape(len(signed), nb, 2, 4).transpose(2, 0, 1, 3)
+                    for k, j in enumerate(harmonic_index):
+                        ms[:, i, j] += per[:, k, :, :2]
+                        point[:, i, j] += per[:, k, :, 2:]
                 if keep_modal:
                     weights = ([band_matrix(w, sl) for w in shifted[m]] if m in shifted
                                else [w0] * len(signed))
                     _accumulate_modal(modal[i], kern, h, signed, n_abs, g, f, weights,
                                       offsets[m], coherent)
-    ds = _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
-                           out, mob)
+    extra = {}
     if rail is not None:
-        ds["rail_integrated_mean_square_velocity"] = (
+        extra["rail_integrated_mean_square_velocity"] = (
             ("model", "band", "direction"), rail[..., :2], {
             "units": "m3 s-2", "long_name": "band rail mean-square velocity integrated along "
             "the rail, both sides of the contact, per direction (each driven by its own contact "
             "force component)"})
         if rail.shape[-1] == 3:
-            ds["sleeper_summed_mean_square_velocity"] = (("model", "band"), rail[..., 2], {
+            extra["sleeper_summed_mean_square_velocity"] = (("model", "band"), rail[..., 2], {
                 "units": "m2 s-2", "long_name": "band vertical mean-square velocity of the "
                 "sleepers summed over all sleepers (continuous-support equivalent: "
                 "|T|^2/d times the rail's integral, rollnoise.rail)"})
-    ds["band_in_grid"] = ("band", quad.bands_covered(lower, upper).astype(np.int8), {
+    extra["band_in_grid"] = ("band", quad.bands_covered(lower, upper).astype(np.int8), {
         "units": "1", "long_name": "band wholly inside the integration range"})
+    ds = _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
+                           out, mob, extra)
     ds.attrs.update(frequency_rule=quad.kind, frequency_nodes=quad.size)
     return ds
+
+
+def _shifted_band_sums(quad: quadrature.Quadrature, lower, upper, shifts, sl, values,
+                       band_matrix) -> np.ndarray:
+    """Σ_f W_k[b, f] values[k, f] (shift, band, column): the band integrals of ``values``
+    (shift, node, column) at the nodes ``sl``, node f of the k-th set moved to |f + shifts[k]|
+    (:meth:`rollnoise.quadrature.Quadrature.band_weights`; ``band_matrix(shift, sl)`` gives
+    them on the uniform grid); on the adaptive rule every shift's band of every node at once."""
+    if quad.kind == "uniform":
+        return np.stack([band_matrix(s, sl) @ v for s, v in zip(shifts, values, strict=True)])
+    moved = np.abs(quad.frequency[sl][None, :] + np.asarray(shifts)[:, None])
+    band = np.searchsorted(upper, moved, side="left")
+    inside = band < lower.size
+    inside[inside] &= moved[inside] > lower[band[inside]]
+    k, node = np.nonzero(inside)
+    flat = (k * lower.size + band[k, node]).astype(np.intp)
+    weighted = values[k, node] * quad.weight[sl][node, None]
+    out = np.zeros((len(shifts) * lower.size, values.shape[-1]))
+    for col in range(values.shape[-1]):
+        out[:, col] = np.bincount(flat, weights=weighted[:, col], minlength=out.shape[0])
+    return out.reshape(len(shifts), lower.size, -1)
 
 
 def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w):
@@ -616,7 +883,7 @@ def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w):
 
 
 def _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal, out,
-                      mob) -> xr.Dataset:
+                      mob, extra) -> xr.Dataset:
     coords = {
         "model": list(models), "n": ("n", np.asarray(n_abs), {
             "long_name": "nodal diameters |n| (+n and -n combined, eqs. 32-35)", "units": "1"}),
@@ -628,30 +895,31 @@ def _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer,
         "component": list(COMPONENTS), "point": list(POINTS),
         "direction": ["vertical", "lateral"],
     }
-    ds = xr.Dataset(coords=coords)
-    ds["mean_square_velocity"] = (("model", "n", "band", "component"), ms[0], {
+    data = {}
+    data["mean_square_velocity"] = (("model", "n", "band", "component"), ms[0], {
         "units": "m2 s-2", "long_name": "band mean-square normal velocity, averaged over time, "
         "circumference and the radiating surface (radial: tread; axial: web and rim faces)"})
-    ds["point_mean_square_velocity"] = (("model", "n", "band", "point"), point[0], {
+    data["point_mean_square_velocity"] = (("model", "n", "band", "point"), point[0], {
         "units": "m2 s-2", "long_name": "band mean-square velocity averaged over time and "
         "circumference at the point's radius: radial at the contact, axial at the web centre"})
-    ds["mean_square_velocity_transfer"] = (("model", "n", "band", "component"), ms[1], {
+    data["mean_square_velocity_transfer"] = (("model", "n", "band", "component"), ms[1], {
         "units": "m2 s-2 m-2 Hz", "long_name": "mean_square_velocity per unit roughness "
         "density (G_r = 1 m2/Hz over the band)"})
-    ds["point_mean_square_velocity_transfer"] = (("model", "n", "band", "point"), point[1], {
+    data["point_mean_square_velocity_transfer"] = (("model", "n", "band", "point"), point[1], {
         "units": "m2 s-2 m-2 Hz", "long_name": "point_mean_square_velocity per unit roughness "
         "density (G_r = 1 m2/Hz over the band)"})
-    ds["contact_force"] = (("model", "band", "direction"), force, {
+    data["contact_force"] = (("model", "band", "direction"), force, {
         "units": "N2", "long_name": "band mean-square contact force (eq. 30)"})
-    ds["contact_force_transfer"] = (("model", "band", "direction"), force_transfer, {
+    data["contact_force_transfer"] = (("model", "band", "direction"), force_transfer, {
         "units": "N2 m-2 Hz", "long_name": "contact_force per unit roughness density "
         "(G_r = 1 m2/Hz over the band; eq. 30)"})
     if modal is not None:
-        ds["modal_velocity_cross_spectrum"] = (
+        data["modal_velocity_cross_spectrum"] = (
             ("model", "n", "band", "mode", "mode2"), modal, {
                 "units": "kg-1 m2 s-2", "long_name": "band cross-spectral matrix M of modal "
                 "velocities, ±n combined: <v2> = tr(Gram M), W = 2 Re tr(R_n M)"})
-        ds = ds.assign_coords(mode=mob["mode"].values, mode2=mob["mode"].values)
+        coords.update(mode=mob["mode"].values, mode2=mob["mode"].values)
+    ds = xr.Dataset({**data, **extra}, coords=coords)      # one merge, not one per variable
     ds.attrs.update(
         speed_kmh=float(mob.attrs.get("speed_kmh", np.nan)),
         omega=float(mob.attrs.get("omega", np.nan)),
