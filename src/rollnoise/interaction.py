@@ -50,7 +50,7 @@ is sorted). A pole whose kernel is singular outside the Bernstein ellipse of par
 a window (``FAR_RHO``; most poles, for most windows) is a smooth function of ω there: its
 contributions Σ_far P_k C_k to the mobility and H_tj = Σ_far P_k l_kj (r Φ)_k to each term's
 transfer are evaluated at ``FAR_ORDER`` = p Chebyshev points of the window and interpolated to
-its nodes (error ~ ρ^−p, about 1e-12 relative on the real wheels), so that
+its nodes (error ~ ρ^−p: ≤ 1e-11 relative in the band results of the real wheels), so that
 Q_t = Σ_j (F iω)_j H_tj + the near poles' c @ (r Φ); where that costs more than evaluating
 every pole (few poles or columns), and with ``keep_modal``, every pole is evaluated at every
 node. The mean squares are weighted sums of |Q|² (one sparse product for all terms), integrated
@@ -711,11 +711,12 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     ``y_contact``: (node, 2, 2) at its nodes (track.rail_mobility_matrix,
     contact.contact_mobility_from_dataset); ``density``: the roughness density G_r (m²/Hz) at
     the nodes (None: 1 m²/Hz, the per-unit-roughness transfer). Memory is bounded: chunks of
-    at most ``chunk`` nodes and ``max_elements`` complex numbers in the (node × all poles)
-    matrix P; nothing of size (model, n, mode, node) is formed. ``rail_integral`` (node, 2):
-    the rail's ∫|α(x)|²dx per direction (vertical, lateral) at the nodes
-    (:func:`rollnoise.rail.integrated_squared_receptance`) adds the rail's band ∫⟨v²⟩dx driven
-    by the contact forces; a third column (|T|²/d times the vertical one,
+    at most ``chunk`` nodes and ``max_elements`` complex numbers in the (node × pole) matrix P
+    of the poles evaluated directly and in the (node × column) velocities of all terms
+    (:func:`chunk_responses`); nothing of size (model, n, mode, node) is formed.
+    ``rail_integral`` (node, 2): the rail's ∫|α(x)|²dx per direction (vertical, lateral) at
+    the nodes (:func:`rollnoise.rail.integrated_squared_receptance`) adds the rail's band
+    ∫⟨v²⟩dx driven by the contact forces; a third column (|T|²/d times the vertical one,
     :func:`rollnoise.rail.sleeper_transmissibility`) adds the sleepers' summed ⟨v²⟩;
     ``outputs``: :func:`mobility_outputs` of ``mob`` and ``modes`` if already formed. Returns
     (model, band[, n, component | point | direction]) variables,
