@@ -7,8 +7,6 @@ from ring_modes import ring_modes, ring_parameters
 from rollnoise import interaction as ia
 from rollnoise import mobility as mb
 from rollnoise import quadrature as quad
-from test_quadrature import _ring_response
-from test_response import _with_outputs
 
 DAMPING = {"n0": 1e-3, "n1": 1e-2, "n_ge2": 1e-4}
 RNG = np.random.default_rng(11)
@@ -28,6 +26,8 @@ def ring():
 @pytest.fixture(scope="module")
 def ring_outputs():
     """The ring with the response-stage variables (surface Grams, point shapes)."""
+    from test_response import _with_outputs  # test_response imports this module
+
     return _with_outputs(ring_modes(ring_parameters(coupling=0.3), n_max=4))
 
 
@@ -192,6 +192,8 @@ def test_band_results_with_far_poles_interpolated_equal_every_pole_direct(ring_o
     """Every model (rotating-frame shifts included) and output variable of response_bands on
     the adaptive rule: far poles interpolated in every window that has them against every pole
     evaluated at every node, to 1e-9 in every band."""
+    from test_quadrature import _ring_response  # imports test_response, which imports us
+
     mob = mb.wheel_mobility(ring_outputs, 300.0, damping=DAMPING,
                             rigid_body={"mass": 1300.0, "roll_inertia": 500.0,
                                         "contact_half_spacing": 0.75})
