@@ -779,6 +779,118 @@ def _contact_terms(mob: xr.Dataset, model: str):
     return poles[keep], residues[keep].reshape(-1, 2, 2)
 
 
+#: realisations of at most this many explicit poles are solved whole (eigvals costs ∝ size³);
+#: larger ones are split into pieces of about ``_PIECE_POLES`` explicit poles in the window
+_DIRECT_POLES = 40
+_PIECE_POLES = 16
+#: a piece's realisation holds the poles within this ratio of its frequency span; the others
+#: are lumped (:func:`_lumped_below`, and a constant above)
+_PIECE_REACH = 1.2
+_PIECE_REACH_ABOVE = 1.12
+
+
+def _det2(y: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """det Y and its derivative d det Y = tr(adj Y dY) of a stack of 2×2 matrices (…, 2, 2)."""
+    value = y[..., 0, 0] * y[..., 1, 1] - y[..., 0, 1] * y[..., 1, 0]
+    return value, (dy[..., 0, 0] * y[..., 1, 1] + y[..., 0, 0] * dy[..., 1, 1]
+                   - dy[..., 0, 1] * y[..., 1, 0] - y[..., 0, 1] * dy[..., 1, 0])
+
+
+def _realisation_det(s: np.ndarray, lam: np.ndarray, outer: np.ndarray, d: np.ndarray):
+    """det Y(s) and its derivative for Y(s) = D + Σ_k a_k c_kᵀ/(s − λ_k) (``outer`` = a_k c_kᵀ
+    flattened (pole, 4)): the frozen-track function whose zeros are the eigenvalues of the
+    realisation Λ − C D⁻¹ Aᵀ (bar those on an uncoupled free pole)."""
+    p = 1.0 / (s[:, None] - lam[None, :])
+    y = (p @ outer).reshape(-1, 2, 2) + d
+    dy = -((p * p) @ outer).reshape(-1, 2, 2)
+    return _det2(y, dy)
+
+
+def _lumped_below(lam: np.ndarray, outer: np.ndarray, centre: complex):
+    """(Q, P) with Σ_k a_k c_kᵀ/(s − λ_k) ≈ Q + P/s near s = ``centre`` (value and slope
+    matched): poles far below a frequency act there as a mass (first order in 1/s)."""
+    p = 1.0 / (centre - lam)
+    value = (p @ outer).reshape(2, 2)
+    slope = -((p * p) @ outer).reshape(2, 2)
+    mass = -centre * centre * slope
+    return value - mass / centre, mass
+
+
+def _piece_seeds(lam, a, c, outer, d, low: float, high: float) -> np.ndarray:
+    """Eigenvalues with imaginary part in [low, high]/1.05…1.05 (rad/s) of a reduced
+    realisation: the poles within ``_PIECE_REACH`` of [low, high] explicit, those below lumped
+    into Q + P/s (two states at s = 0), those above into a constant, at the piece centre."""
+    centre = 1j * np.sqrt(low * high)
+    below = lam.imag < low / _PIECE_REACH
+    above = lam.imag > high * _PIECE_REACH_ABOVE
+    mid = ~below & ~above
+    d = d + (outer[above] / (centre - lam[above])[:, None]).sum(axis=0).reshape(2, 2)
+    lam_r, a_r, c_r = lam[mid], a[mid], c[mid]
+    if below.any():
+        value, mass = _lumped_below(lam[below], outer[below], centre)
+        d = d + value
+        lam_r = np.concatenate([lam_r, np.zeros(2)])
+        a_r = np.concatenate([a_r, mass.T])
+        c_r = np.concatenate([c_r, np.eye(2)])
+    values = np.linalg.eigvals(np.diag(lam_r) - c_r @ np.linalg.inv(d) @ a_r.T)
+    return values[(values.imag >= low / 1.05) & (values.imag < high * 1.05)]
+
+
+def _window_zeros(lam, a, b, d, low: float, high: float, iterations: int = 50) -> np.ndarray:
+    """The eigenvalues of the realisation Λ − B D⁻¹ (A Λ)ᵀ with imaginary part in [low, high)
+    (rad/s), without forming it whole: they are the zeros of det Y(s), Y(s) = D +
+    Σ_k λ_k a_k b_kᵀ/(s − λ_k) (:func:`_realisation_det`). The span is cut into pieces of about
+    ``_PIECE_POLES`` poles; each piece's reduced realisation (:func:`_piece_seeds`) gives
+    estimates, which Newton's method on det Y with every pole refines to convergence (to the
+    same zeros to rounding). Estimates on a free pole (an uncoupled combination of a degenerate
+    pair: a pole of det Y, not a zero) are dropped, as are estimates that do not converge, and
+    zeros found twice are merged."""
+    c = b * lam[:, None]
+    outer = (a[:, :, None] * c[:, None, :]).reshape(-1, 4)
+    count = np.count_nonzero((lam.imag >= low) & (lam.imag < high))
+    edges = np.geomspace(low, high, max(1, int(np.ceil(count / _PIECE_POLES))) + 1)
+    s = np.concatenate([_piece_seeds(lam, a, c, outer, d, lo, hi)
+                        for lo, hi in zip(edges[:-1], edges[1:], strict=True)])
+    gap = np.abs(s[:, None] - lam[None, :])
+    nearest = gap.argmin(axis=1)
+    s = s[gap[np.arange(s.size), nearest] >= 1e-6 * np.abs(lam[nearest].real)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(iterations):
+            value, slope = _realisation_det(s, lam, outer, d)
+            step = value / slope
+            s = s - step
+            if np.all(np.abs(step) <= 1e-15 * np.abs(s)):
+                break
+        value, slope = _realisation_det(s, lam, outer, d)
+        converged = np.abs(value / slope) <= 1e-12 * np.abs(s)
+    s = s[converged & (s.imag >= low) & (s.imag < high)]
+    s = s[np.argsort(s.imag)]
+    distinct = np.ones(s.size, bool)
+    distinct[1:] = np.abs(np.diff(s)) > 1e-10 * np.abs(s[1:])
+    return s[distinct]
+
+
+def _wheel_sums(z: np.ndarray, poles: np.ndarray, flat: np.ndarray, chunk: int = 16):
+    """Σ_k z C_k/(z − λ_k) and its derivative −Σ_k λ_k C_k/(z − λ_k)² (z (…,), C_k flattened
+    (pole, 4)) as (…, 2, 2) stacks, in chunks of ``chunk`` z so the Cauchy rows stay in cache."""
+    y = np.empty((z.size, 4), dtype=complex)
+    dy = np.empty((z.size, 4), dtype=complex)
+    p = np.empty((min(chunk, z.size), poles.size), dtype=complex)
+    q = np.empty_like(p)
+    for start in range(0, z.size, chunk):
+        part = z[start:start + chunk]
+        pp, qq = p[:part.size], q[:part.size]
+        np.subtract(part[:, None], poles[None, :], out=pp)
+        np.divide(1.0, pp, out=pp)
+        np.multiply(part[:, None], pp, out=qq)
+        np.matmul(qq, flat, out=y[start:start + part.size])
+        np.multiply(poles[None, :], pp, out=qq)
+        qq *= pp
+        np.negative(qq, out=qq)
+        np.matmul(qq, flat, out=dy[start:start + part.size])
+    return y.reshape(-1, 2, 2), dy.reshape(-1, 2, 2)
+
+
 def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upper: float,
                   window: float = 2.0 ** (1.0 / 3.0), newton: int = 4) -> np.ndarray:
     """Poles (rad/s) of the wheel coupled to rail and contact in [lower, upper] (Hz): the
@@ -835,13 +947,14 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         d = d - ((s0 / (s0 - poles[near]) - 1.0) @ residues[near].reshape(-1, 4)).reshape(2, 2)
         d_inv = np.linalg.inv(d)
         lam = poles[near]
-        system = np.diag(lam) - b[near] @ d_inv @ (a[near] * lam[:, None]).T
-        values = np.linalg.eigvals(system)
         # windows overlap by half a window each side: a root whose frozen-track estimate falls
         # just outside its window is still found (duplicates are merged after Newton)
-        margin = np.sqrt(window)
-        inside = (values.imag >= 2 * np.pi * fa / margin) & (values.imag < 2 * np.pi * fb * margin)
-        roots.append(values[inside])
+        low, high = 2 * np.pi * fa / np.sqrt(window), 2 * np.pi * fb * np.sqrt(window)
+        if lam.size > _DIRECT_POLES:
+            roots.append(_window_zeros(lam, a[near], b[near], d, low, high))
+            continue
+        values = np.linalg.eigvals(np.diag(lam) - b[near] @ d_inv @ (a[near] * lam[:, None]).T)
+        roots.append(values[(values.imag >= low) & (values.imag < high)])
     if not roots:
         return np.empty(0, complex)
     s = np.concatenate(roots)
@@ -855,14 +968,11 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         y_t, slope = y_t[:f.size], ((y_t[f.size:2 * f.size] - y_t[2 * f.size:])
                                     / (2j * np.pi * 2 * df)[:, None, None])
         with np.errstate(divide="ignore", invalid="ignore"):
-            p = 1.0 / (z[:, None] - poles[None, :])
-            y = ((z[:, None] * p) @ flat).reshape(-1, 2, 2) + inv_mass / z[:, None, None]
-            dy = (-(poles[None, :] * p * p) @ flat).reshape(-1, 2, 2) \
-                - inv_mass / (z * z)[:, None, None] + slope
+            y, dy = _wheel_sums(z, poles, flat)
+            y = y + inv_mass / z[:, None, None]
+            dy = dy - inv_mass / (z * z)[:, None, None] + slope
             y = y + y_t + z.real[:, None, None] * slope
-        value = y[:, 0, 0] * y[:, 1, 1] - y[:, 0, 1] * y[:, 1, 0]
-        return value, (dy[:, 0, 0] * y[:, 1, 1] + y[:, 0, 0] * dy[:, 1, 1]
-                       - dy[:, 0, 1] * y[:, 1, 0] - y[:, 0, 1] * dy[:, 1, 0])
+        return _det2(y, dy)
 
     flat = residues.reshape(-1, 4)
     s = s[np.isfinite(s)]
