@@ -98,6 +98,38 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     return 1j * values, right / phase[:, None], left * phase[:, None]
 
 
+
+def decoupled_pole_residue(system: rotation.ModalSystem, omega: float):
+    """:func:`pole_residue` of a system of uncoupled modes (M̃ = I and C_d, K_d diagonal: the
+    non-rotating and moving-load models), in closed form; None if the modes couple.
+
+    Mode j is the oscillator (iω)² + c_j iω + k_j with poles λ± = −c_j/2 ± √(c_j²/4 − k_j),
+    and 1/((s − λ+)(s − λ−)) = [1/(s − λ+) − 1/(s − λ−)]/(λ+ − λ−), so r_k l_kᵀ =
+    e_j e_jᵀ/(λ_k − λ_other). The unit state eigenvector (S_j e_j, ω_k e_j)/√(S_j² + |ω_k|²)
+    (ω_k = −iλ_k) gives, with pole_residue's phase convention, r_k = e_j/√(S_j² + |ω_k|²) and
+    l_k = √(S_j² + |ω_k|²) e_j/(λ_k − λ_other). Poles ordered (λ+ of every mode, then λ−).
+    None as well for a double pole (λ+ = λ−), which has no pole–residue form
+    (:func:`decomposition_error` then reports it).
+    """
+    if not np.allclose(system.mass, np.eye(len(system.mass))):
+        return None
+    c = system.velocity_matrix(omega)[0]
+    k = system.stiffness_matrix(omega)[0]
+    if np.count_nonzero(c - np.diag(np.diag(c))) or np.count_nonzero(k - np.diag(np.diag(k))):
+        return None
+    c, k = np.diag(c).astype(complex), np.diag(k).astype(complex)
+    root = np.sqrt(c * c / 4 - k)
+    root = np.where(root.imag < 0, -root, root)                      # λ+ the upper pole
+    plus, minus = -c / 2 + root, -c / 2 - root
+    if not np.all(plus != minus):       # a double pole (critical damping, f0 = 0): defective
+        return None
+    poles = np.concatenate([plus, minus])
+    gap = np.concatenate([plus - minus, minus - plus])
+    size = len(system.omega0)
+    norm = np.sqrt(np.tile(rotation.state_scale(system.omega0), 2) ** 2 + np.abs(poles) ** 2)
+    eye = np.tile(np.eye(size), (2, 1))
+    return poles, eye / norm[:, None], eye * (norm / gap)[:, None]
+
 #: Rigid-body modes (f0 < 1 Hz, free wheelset) get this natural frequency in the mobility models
 #: so that no pole is defective (a free body's 1/(iω)² is a double pole). Relative error of the
 #: response ≈ (f_reg/f)²: 1e-6 at 10 Hz.
@@ -161,7 +193,7 @@ def model_pole_residue(modes: xr.Dataset, n: int, omega: float, model: str,
     cache = {} if cache is None else cache
     key = (frame, effects, int(n))
     if key not in cache:
-        cache[key] = _frame_pole_residue(modes, n, omega, frame, effects, damping, model)
+        cache[key] = _frame_pole_residue(modes, n, omega, frame, effects, damping, model, cache)
     poles, modal, force, contact = cache[key]
     if moving:                        # eq. (29): ω → ω + nΩ, i.e. λ → λ − inΩ
         poles = poles - 1j * n * omega * ~rigid_poles(poles)
@@ -177,22 +209,12 @@ def rigid_poles(poles) -> np.ndarray:
     return np.abs(np.asarray(poles)) < rotation.RIGID_OMEGA
 
 
-def _frame_pole_residue(modes, n, omega, frame, effects, damping, model):
+def _frame_pole_residue(modes, n, omega, frame, effects, damping, model, cache=None):
     """Poles and residues of one frame and set of effects (the moving-load models then shift
-    the poles, eq. 29)."""
+    the poles, eq. 29), from :func:`_frame_decomposition` of |n|."""
     keep = rotation.active_modes(modes, n)
-    system = regularise_rigid_modes(rotation.restrict_modes(
-        rotation.modal_system(modes, n, frame, effects, damping), keep))
-    frame_omega = 0.0 if frame == "lagrangian" else omega
-    poles, right, left = pole_residue(system, frame_omega)
-    error = decomposition_error(system, frame_omega, poles, right, left)
-    if not error <= DECOMPOSITION_TOLERANCE:          # also catches NaN
-        raise DecompositionError(
-            f"{modes.attrs.get('name', 'wheel')}, model {model}, n = {n}, "
-            f"{rotation.train_speed_kmh(omega, float(modes.attrs['r0'])):g} km/h: the "
-            f"pole-residue form misses the direct solve by {error:.1e} (relative; tolerance "
-            f"{DECOMPOSITION_TOLERANCE:g}): defective or nearly repeated poles (e.g. undamped "
-            f"rigid-body modes); check the modes (f0, damping) or use direct_contact_mobility")
+    poles, right, left = _frame_decomposition(modes, n, omega, frame, effects, damping, model,
+                                              {} if cache is None else cache)
     phi = contact_shape(modes, n)[keep]                              # (mode, direction)
     force = left @ np.conj(phi)                                       # (pole, force_dir)
     response = right @ phi                                            # (pole, direction)
@@ -200,6 +222,38 @@ def _frame_pole_residue(modes, n, omega, frame, effects, damping, model):
     modal = np.zeros((right.shape[0], modes.sizes["mode"]), dtype=complex)
     modal[:, keep] = right
     return poles, modal, force, contact
+
+
+def _frame_decomposition(modes, n, omega, frame, effects, damping, model, cache: dict):
+    """(poles, right, left) of signed n, checked (:func:`decomposition_error`), solved once per
+    |n|: the −n system is the complex conjugate of the +n one in the sense Z̃_{−n}(ω) =
+    conj Z̃_n(−ω) (G̃, B̃, K̃_g conjugate, the Eulerian frame terms in·M̃ too, damping real), so
+    its poles, right and left residues are the conjugates of those of +n; a real system (no
+    rotation terms) is the same for ±n and keeps the same decomposition.
+    :func:`decoupled_pole_residue` where the modes are uncoupled, else :func:`pole_residue`."""
+    key = ("decomposition", frame, effects, abs(int(n)))
+    if key not in cache:
+        keep = rotation.active_modes(modes, abs(n))
+        system = regularise_rigid_modes(rotation.restrict_modes(
+            rotation.modal_system(modes, abs(n), frame, effects, damping), keep))
+        frame_omega = 0.0 if frame == "lagrangian" else omega
+        terms = decoupled_pole_residue(system, frame_omega)
+        if terms is None:
+            terms = pole_residue(system, frame_omega)
+        error = decomposition_error(system, frame_omega, *terms)
+        if not error <= DECOMPOSITION_TOLERANCE:          # also catches NaN
+            raise DecompositionError(
+                f"{modes.attrs.get('name', 'wheel')}, model {model}, n = {n}, "
+                f"{rotation.train_speed_kmh(omega, float(modes.attrs['r0'])):g} km/h: the "
+                f"pole-residue form misses the direct solve by {error:.1e} (relative; "
+                f"tolerance {DECOMPOSITION_TOLERANCE:g}): defective or nearly repeated poles "
+                f"(e.g. undamped rigid-body modes); check the modes (f0, damping) or use "
+                f"direct_contact_mobility")
+        real = not any(np.iscomplexobj(m) and np.any(m.imag) for m in (
+            system.velocity_matrix(frame_omega), system.stiffness_matrix(frame_omega)))
+        cache[key] = terms, real
+    terms, real = cache[key]
+    return terms if n >= 0 or real else tuple(np.conj(t) for t in terms)
 
 
 def rigid_body_inverse_mass(mass: float, roll_inertia: float, half_spacing: float, r0: float,
@@ -282,25 +336,26 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     coords = {"model": models, "n": harmonics, "pole": np.arange(npole),
               "mode": modes["mode"].values, "direction": directions,
               "force_direction": directions}
-    ds = xr.Dataset(coords=coords)
-    ds["poles"] = (("model", "n", "pole"), poles,
-                   {"units": "rad s-1", "long_name": "poles lambda_k (response ~ 1/(i omega - "
-                    "lambda_k))"})
-    ds["pole_count"] = (("model", "n"), count, {
-        "units": "1", "long_name": "number of poles (2 x modes below fmax); the poles after them "
-        "are padding with zero residues"})
-    ds["modal_residue"] = (("model", "n", "pole", "mode"), modal,
-                           {"units": "rad s-1", "long_name": "right residue r_k of the modal "
-                            "amplitudes: q = sum_k r_k (force_residue . f)/(i omega - lambda_k)"})
-    ds["force_residue"] = (("model", "n", "pole", "force_direction"), force,
-                           {"units": "kg-1/2", "long_name": "left residue l_k . phi^H e_d of a "
-                            "unit contact force"})
-    ds["contact_residue"] = (("model", "n", "pole", "direction", "force_direction"), contact,
-                             {"units": "m N-1 rad s-1", "long_name": "contact receptance "
-                              "residues R_k: alpha = sum_k R_k/(i omega - lambda_k)"})
-    ds["velocity_frequency_offset"] = (("model", "n"), offset, {
-        "units": "rad s-1", "long_name": "the response of harmonic n is assigned to omega + "
-        "offset and its velocity is i (omega + offset) q (rotating-frame models)"})
+    ds = xr.Dataset({
+        "poles": (("model", "n", "pole"), poles, {
+            "units": "rad s-1",
+            "long_name": "poles lambda_k (response ~ 1/(i omega - lambda_k))"}),
+        "pole_count": (("model", "n"), count, {
+            "units": "1", "long_name": "number of poles (2 x modes below fmax); the poles "
+            "after them are padding with zero residues"}),
+        "modal_residue": (("model", "n", "pole", "mode"), modal, {
+            "units": "rad s-1", "long_name": "right residue r_k of the modal amplitudes: "
+            "q = sum_k r_k (force_residue . f)/(i omega - lambda_k)"}),
+        "force_residue": (("model", "n", "pole", "force_direction"), force, {
+            "units": "kg-1/2", "long_name": "left residue l_k . phi^H e_d of a unit contact "
+            "force"}),
+        "contact_residue": (("model", "n", "pole", "direction", "force_direction"), contact, {
+            "units": "m N-1 rad s-1", "long_name": "contact receptance residues R_k: alpha = "
+            "sum_k R_k/(i omega - lambda_k)"}),
+        "velocity_frequency_offset": (("model", "n"), offset, {
+            "units": "rad s-1", "long_name": "the response of harmonic n is assigned to omega + "
+            "offset and its velocity is i (omega + offset) q (rotating-frame models)"}),
+    }, coords=coords)
     inv_mass = np.zeros((nd, nd))
     if rigid_body:
         if directions[:2] != ["radial", "axial"]:

@@ -92,7 +92,7 @@ def harmonic_values(modes: xr.Dataset, name: str, n: int, dims=None) -> np.ndarr
     """Variable ``name`` of the modes dataset at harmonic |n|, its other dimensions in stored
     order or in ``dims``: one variable is indexed, not the whole dataset (``modes.sel(n=…)``
     indexes every variable, ~1 ms a call)."""
-    stored = modes.indexes["n"]
+    stored = modes.get_index("n")
     if abs(int(n)) not in stored:
         raise ValueError(f"modes: harmonic |n| = {abs(int(n))} not stored (have n = "
                          f"{stored.min()}..{stored.max()}); recompute modes with harmonics.max "
