@@ -364,3 +364,58 @@ def test_only_modes_below_fmax_enter_the_models(ring):
             - _direct(high.sel(n=[0, 1]), speed, model, FREQ)
         err = np.abs(y.sel(model=model).values - ref) / np.abs(ref).max()
         assert err.max() < 1e-8, (model, err.max())
+
+
+@pytest.mark.parametrize("n", [0, 1, -3, 5])
+def test_closed_form_of_uncoupled_modes_equals_the_general_eigensolution(ring, n):
+    """decoupled_pole_residue (each mode an oscillator, closed form) has the poles, the residue
+    products r_k l_kᵀ and the phase-normalised r_k of pole_residue's eigen-solve of the state
+    matrix (the reference), and declines for a system whose modes couple."""
+    from rollnoise import rotation
+
+    system = mb.regularise_rigid_modes(rotation.modal_system(ring, n, "lagrangian", (), DAMPING))
+    fast = mb.decoupled_pole_residue(system, 0.0)
+    assert fast is not None
+    poles, right, left = mb.pole_residue(system, 0.0)
+    match = np.abs(poles[:, None] - fast[0][None, :]).argmin(axis=1)
+    assert np.unique(match).size == poles.size
+    np.testing.assert_allclose(fast[0][match], poles, rtol=1e-12)
+    product = right[:, :, None] * left[:, None, :]
+    fast_product = fast[1][match][:, :, None] * fast[2][match][:, None, :]
+    np.testing.assert_allclose(fast_product, product, rtol=0, atol=1e-10 * np.abs(product).max())
+    np.testing.assert_allclose(fast[1][match], right, rtol=0, atol=1e-10 * np.abs(right).max())
+    coupled = rotation.modal_system(ring, n, "eulerian", rotation.EFFECTS, DAMPING)
+    assert mb.decoupled_pole_residue(coupled, 100.0) is None
+
+
+@pytest.mark.parametrize("model", ["eulerian", "eulerian_stress_stiffening"])
+def test_negative_harmonics_have_the_eigensolution_of_their_own_system(ring, model):
+    """wheel_mobility takes the −n decomposition as the conjugate of the +n one; the reference
+    is pole_residue of the −n system itself (its own eigen-solve): same poles, residue products
+    and contact residues."""
+    from rollnoise import rotation
+
+    speed = 500.0
+    omega = float(rotation.angular_speed(speed, ring.attrs["r0"]))
+    mob = mb.wheel_mobility(ring, speed, models=[model], damping=DAMPING)
+    frame, effects, _ = mb.MODEL_SYSTEMS[model]
+    for n in (-1, -2, -5):
+        system = mb.regularise_rigid_modes(rotation.modal_system(ring, n, frame, effects,
+                                                                 DAMPING))
+        poles, right, left = mb.pole_residue(system, omega)
+        sel = mob.sel(model=model, n=n)
+        count = int(sel["pole_count"])
+        stored = sel["poles"].values[:count]
+        match = np.abs(poles[:, None] - stored[None, :]).argmin(axis=1)
+        assert np.unique(match).size == poles.size
+        np.testing.assert_allclose(stored[match], poles, rtol=1e-11)
+        product = right[:, :, None] * left[:, None, :]
+        modal = sel["modal_residue"].values[:count][match]
+        phi = mb.contact_shape(ring, n)
+        stored_left = sel["force_residue"].values[:count][match]
+        np.testing.assert_allclose(modal[:, :, None] * stored_left[:, None, :],
+                                   product @ np.conj(phi), rtol=0,
+                                   atol=1e-10 * np.abs(product @ np.conj(phi)).max())
+        contact = (right @ phi)[:, :, None] * (left @ np.conj(phi))[:, None, :]
+        np.testing.assert_allclose(sel["contact_residue"].values[:count][match], contact,
+                                   rtol=0, atol=1e-10 * np.abs(contact).max())

@@ -182,6 +182,83 @@ def test_coupled_pole_is_found_once_wherever_it_falls_against_the_windows(couple
     np.testing.assert_allclose(roots, expected[expected.imag > 0], rtol=1e-9)
 
 
+
+def _many_mode_mobility(count=160, seed=7, damping_ratio=1e-4):
+    """A wheel of ``count`` unit-mass modes 100 Hz–12 kHz (density growing with f, as a
+    wheel's), each with a random real contact shape φ (radial, axial): residues ±φφᵀ/(λ+ − λ−)
+    at its two poles, every mode strongly coupled to a stiff contact."""
+    rng = np.random.default_rng(seed)
+    f0 = np.sqrt(rng.uniform(100.0**2, 12000.0**2, count))
+    w0 = 2 * np.pi * f0
+    lam_p = -damping_ratio * w0 + 1j * w0 * np.sqrt(1 - damping_ratio**2)
+    lam_m = np.conj(lam_p)
+    phi = rng.normal(size=(count, 2)) * 0.3
+    outer = phi[:, :, None] * phi[:, None, :]
+    gap = (lam_p - lam_m)[:, None, None]
+    contact = np.concatenate([outer / gap, -outer / gap])[None, None]
+    return xr.Dataset({
+        "poles": (("model", "n", "pole"), np.concatenate([lam_p, lam_m])[None, None]),
+        "contact_residue": (("model", "n", "pole", "direction", "force_direction"), contact),
+        "rigid_body_inverse_mass": (("direction", "force_direction"), np.zeros((2, 2))),
+        "velocity_frequency_offset": (("model", "n"), np.zeros((1, 1))),
+    }, coords={"model": ["nonrotating"], "n": [0], "direction": ["radial", "axial"],
+               "force_direction": ["radial", "axial"]})
+
+
+def _whole_window_zeros(lam, a, b, d, low, high):
+    """Reference: every eigenvalue of the whole realisation Λ − B D⁻¹ (A Λ)ᵀ (numpy's general
+    eigensolver) with imaginary part in [low, high)."""
+    values = np.linalg.eigvals(np.diag(lam) - b @ np.linalg.inv(d) @ (a * lam[:, None]).T)
+    return values[(values.imag >= low) & (values.imag < high)]
+
+
+@pytest.mark.parametrize("seed", [7, 8])
+def test_window_zeros_in_pieces_are_the_eigenvalues_of_the_whole_realisation(seed):
+    """_window_zeros (reduced realisations per piece, refined on det Y) returns the in-window
+    eigenvalues of the whole realisation (reference: its full eigen-solve), each once, for
+    150 lightly damped unit-mass modes (residues C_k = φφᵀ/(λ_k − λ̄_k), written a_k b_kᵀ)
+    on a contact spring, with a degenerate pair of equal residues among them (its uncoupled
+    combination is an eigenvalue on the free pole, not a zero of det Y: not in the
+    reference)."""
+    rng = np.random.default_rng(seed)
+    f = np.sort(np.sqrt(rng.uniform(50.0**2, 12000.0**2, 150)))
+    phi = rng.normal(size=(150, 2)) * 0.3
+    pair = np.searchsorted(f, 8000.0)
+    f[pair], phi[pair] = f[pair + 1], phi[pair + 1]          # the degenerate pair at 8 kHz
+    lam = 2 * np.pi * f * (-1e-4 + 1j)
+    scale = 1.0 / (lam - np.conj(lam))
+    a = scale[:, None] * phi * phi[:, :1]                    # C_k[:, 0]
+    b = phi / phi[:, :1]                                     # C_k[0, :]/C_k[0, 0]
+    s0 = 2j * np.pi * 8000.0
+    d = (s0 / 1.1e9 + 2e-6) * np.eye(2) + np.array([[0, 1e-6], [1e-6, s0 / 5e8]])
+    low, high = 2 * np.pi * 6000.0, 2 * np.pi * 10000.0
+    ref = _whole_window_zeros(lam, a, b, d, low, high)
+    on_pole = np.abs(ref[:, None] - lam[None, :]).min(axis=1) < 1e-9 * np.abs(ref)
+    assert on_pole.sum() == 1
+    ref = np.sort_complex(ref[~on_pole])
+    got = np.sort_complex(ia._window_zeros(lam, a, b, d, low, high))
+    assert ref.size > 30 and got.size == ref.size
+    np.testing.assert_allclose(got, ref, rtol=1e-12)
+
+
+def test_coupled_poles_in_pieces_equal_those_of_the_whole_realisations(monkeypatch):
+    """coupled_poles of a 160-mode wheel on the ring tests' track: the windows solved in
+    pieces give the roots of the windows solved whole (each window's realisation by the full
+    eigen-solve, _DIRECT_POLES above the pole count), and each is a root of det[Y_w + Y_t]."""
+    mob = _many_mode_mobility()
+    pieces = ia.coupled_poles(mob, "nonrotating", _track_function, 100.0, 10000.0)
+    monkeypatch.setattr(ia, "_DIRECT_POLES", 10**6)
+    whole = ia.coupled_poles(mob, "nonrotating", _track_function, 100.0, 10000.0)
+    assert whole.size > 100
+    assert pieces.size == whole.size
+    np.testing.assert_allclose(pieces, whole, rtol=1e-10)
+    poles, residues = ia._contact_terms(mob, "nonrotating")
+    y_w = np.einsum("sk,kij->sij", pieces[:, None] / (pieces[:, None] - poles), residues)
+    y = y_w + _track_function(pieces.imag / (2 * np.pi))
+    det = y[:, 0, 0] * y[:, 1, 1] - y[:, 0, 1] * y[:, 1, 0]
+    size = np.abs(y[:, 0, 0] * y[:, 1, 1]) + np.abs(y[:, 0, 1] * y[:, 1, 0])
+    assert np.median(np.abs(det) / size) < 1e-3
+
 @pytest.fixture(scope="module")
 def ring():
     return _with_outputs(ring_modes(ring_parameters(coupling=0.3), n_max=N_MAX))

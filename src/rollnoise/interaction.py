@@ -796,14 +796,18 @@ def _det2(y: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
                    - dy[..., 0, 1] * y[..., 1, 0] - y[..., 0, 1] * dy[..., 1, 0])
 
 
-def _realisation_det(s: np.ndarray, lam: np.ndarray, outer: np.ndarray, d: np.ndarray):
-    """det Y(s) and its derivative for Y(s) = D + Σ_k a_k c_kᵀ/(s − λ_k) (``outer`` = a_k c_kᵀ
-    flattened (pole, 4)): the frozen-track function whose zeros are the eigenvalues of the
-    realisation Λ − C D⁻¹ Aᵀ (bar those on an uncoupled free pole)."""
+def _characteristic_log_slope(s: np.ndarray, lam: np.ndarray, outer: np.ndarray,
+                              d: np.ndarray) -> np.ndarray:
+    """d/ds log det(sI − Λ + C D⁻¹ Aᵀ) = (det Y)'/det Y + Σ_k 1/(s − λ_k), with
+    Y(s) = D + Σ_k a_k c_kᵀ/(s − λ_k) (``outer`` = a_k c_kᵀ flattened (pole, 4)): by
+    Sylvester's determinant identity det(sI − Λ + C D⁻¹ Aᵀ) = det(sI − Λ) det Y(s)/det D, whose
+    zeros are all eigenvalues of the realisation and which, unlike det Y, has no poles (a
+    Newton step from near a free pole is not thrown off by it)."""
     p = 1.0 / (s[:, None] - lam[None, :])
     y = (p @ outer).reshape(-1, 2, 2) + d
     dy = -((p * p) @ outer).reshape(-1, 2, 2)
-    return _det2(y, dy)
+    value, slope = _det2(y, dy)
+    return slope / value + p.sum(axis=1)
 
 
 def _lumped_below(lam: np.ndarray, outer: np.ndarray, centre: complex):
@@ -838,31 +842,30 @@ def _piece_seeds(lam, a, c, outer, d, low: float, high: float) -> np.ndarray:
 
 def _window_zeros(lam, a, b, d, low: float, high: float, iterations: int = 50) -> np.ndarray:
     """The eigenvalues of the realisation Λ − B D⁻¹ (A Λ)ᵀ with imaginary part in [low, high)
-    (rad/s), without forming it whole: they are the zeros of det Y(s), Y(s) = D +
-    Σ_k λ_k a_k b_kᵀ/(s − λ_k) (:func:`_realisation_det`). The span is cut into pieces of about
-    ``_PIECE_POLES`` poles; each piece's reduced realisation (:func:`_piece_seeds`) gives
-    estimates, which Newton's method on det Y with every pole refines to convergence (to the
-    same zeros to rounding). Estimates on a free pole (an uncoupled combination of a degenerate
-    pair: a pole of det Y, not a zero) are dropped, as are estimates that do not converge, and
-    zeros found twice are merged."""
+    (rad/s), without forming it whole. The span is cut into pieces of about ``_PIECE_POLES``
+    poles; each piece's reduced realisation (:func:`_piece_seeds`) gives estimates, which
+    Newton's method on the characteristic polynomial of the whole realisation
+    (:func:`_characteristic_log_slope`, O(poles) per estimate) refines to convergence: the
+    same eigenvalues to rounding. Eigenvalues on a free pole (the uncoupled combination of a
+    degenerate pair: a pole of det Y, not a root, which coupled_poles drops anyway), estimates
+    that do not converge and eigenvalues found twice are dropped."""
     c = b * lam[:, None]
     outer = (a[:, :, None] * c[:, None, :]).reshape(-1, 4)
     count = np.count_nonzero((lam.imag >= low) & (lam.imag < high))
     edges = np.geomspace(low, high, max(1, int(np.ceil(count / _PIECE_POLES))) + 1)
     s = np.concatenate([_piece_seeds(lam, a, c, outer, d, lo, hi)
                         for lo, hi in zip(edges[:-1], edges[1:], strict=True)])
-    gap = np.abs(s[:, None] - lam[None, :])
-    nearest = gap.argmin(axis=1)
-    s = s[gap[np.arange(s.size), nearest] >= 1e-6 * np.abs(lam[nearest].real)]
     with np.errstate(divide="ignore", invalid="ignore"):
         for _ in range(iterations):
-            value, slope = _realisation_det(s, lam, outer, d)
-            step = value / slope
+            step = 1.0 / _characteristic_log_slope(s, lam, outer, d)
             s = s - step
-            if np.all(np.abs(step) <= 1e-15 * np.abs(s)):
+            if not np.any(np.abs(step) > 1e-15 * np.abs(s)):    # NaN: landed on a pole
                 break
-        value, slope = _realisation_det(s, lam, outer, d)
-        converged = np.abs(value / slope) <= 1e-12 * np.abs(s)
+        step = 1.0 / _characteristic_log_slope(s, lam, outer, d)
+    converged = np.isfinite(s) & (np.abs(step) <= 1e-12 * np.abs(s))
+    gap = np.abs(s[:, None] - lam[None, :])
+    nearest = gap.argmin(axis=1)
+    converged &= gap[np.arange(s.size), nearest] >= 1e-6 * np.abs(lam[nearest].real)
     s = s[converged & (s.imag >= low) & (s.imag < high)]
     s = s[np.argsort(s.imag)]
     distinct = np.ones(s.size, bool)
@@ -906,7 +909,8 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     (a strongly coupled mode may move far: a contact spring raises it by hundreds of Hz);
     roots within half a window beyond the window are kept and duplicates merged;
     each C_k is of rank one (a_k b_kᵀ), so Y(s) = D + Σ λ_k a_k b_kᵀ/(s − λ_k) and its zeros
-    are the eigenvalues of Λ − B D⁻¹ A (a state-space realisation). ``newton`` steps of
+    are the eigenvalues of Λ − B D⁻¹ A (a state-space realisation; above ``_DIRECT_POLES``
+    explicit poles found in pieces, :func:`_window_zeros`). ``newton`` steps of
     Newton's method on det Y(s) with the full Y_w and Y_t continued to first order off the real
     axis (Y_t(iω + x) ≈ Y_t(iω) + x dY_t/d(iω)) refine them.
     """
