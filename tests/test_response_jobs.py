@@ -5,13 +5,25 @@ only. Dry runs of the default config in a copy of the repository."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pytest
 
-from workflow_helpers import copy_repo, dry_run
-
-pytestmark = pytest.mark.workflow
+from workflow_helpers import ROOT, copy_repo, dry_run
 
 WHEELS = ("straight_web", "curved_web", "wheelset")
+
+
+def test_a_response_job_imports_no_scipy():
+    """What the response script imports (workflow/scripts/response.py) loads no scipy module:
+    scipy.sparse alone costs about 0.2 s of start-up in each job."""
+    code = ("import sys\nfrom rollnoise import datasets, interaction, mobility, progress\n"
+            "print(sorted({m.split('.')[0] + '.' + m.split('.')[1] for m in sys.modules\n"
+            "              if m.startswith('scipy.')}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={"PYTHONPATH": str(ROOT / "src")}).stdout.strip()
+    assert out == "[]", out
 
 
 @pytest.fixture(scope="module")
@@ -19,6 +31,7 @@ def repo(tmp_path_factory):
     return copy_repo(tmp_path_factory.mktemp("response_jobs_repo"))
 
 
+@pytest.mark.workflow
 def test_one_main_study_response_job_per_speed_serves_every_wheel(repo):
     targets = [f"results/{w}/response/{v}.nc" for w in WHEELS for v in (80, 350)]
     jobs = [j for j in dry_run(repo, *targets) if j.rule == "response"]
@@ -31,6 +44,7 @@ def test_one_main_study_response_job_per_speed_serves_every_wheel(repo):
         assert job.log == [f"logs/response/{speed}.log"]
 
 
+@pytest.mark.workflow
 def test_a_variant_of_one_wheel_computes_that_wheel_only(repo):
     studies = repo / "one_wheel_studies"
     studies.mkdir(exist_ok=True)

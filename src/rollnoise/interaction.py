@@ -65,7 +65,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse
 import xarray as xr
 
 from rollnoise import bands, contact, mobility, quadrature, rail, rotation, roughness, track
@@ -285,8 +284,8 @@ class GroupKernel:
     ``term_slices`` of ``left`` (2, term pole) (force residues) and ``term_poles`` (term pole,)
     the index of each into ``poles`` (None: the identity); per term ``proj_res[t]`` (pole,
     column) = r Φ, ``right[t]`` (pole, mode) or None, ``surface_weights[t]`` (column, 2) of
-    the joint Gram factor; ``power_weights`` (sparse, term × 4, column of every term) sums the
-    squared columns side by side into the terms' powers (:func:`_power_weights`). ``term_of``
+    the joint Gram factor; ``power_layout`` (:class:`PowerLayout`) sums the squared columns
+    side by side into the terms' powers. ``term_of``
     (signed n,) maps harmonics to terms; ``incoherent`` / ``coherent`` (|n|, term) sum the
     terms' powers per |n| for eq. (33) / eq. (35) (same-term pairs), ``coherent_pairs``
     [(|n| index, term, term)] the eq. (35) pairs of different terms. ``singular`` (pole, 2):
@@ -309,7 +308,7 @@ class GroupKernel:
     coherent: np.ndarray
     coherent_pairs: list
     singular: np.ndarray
-    power_weights: object
+    power_layout: PowerLayout
 
     @property
     def column_slices(self) -> list[slice]:
@@ -438,7 +437,7 @@ def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surfac
         term_slices=[slice(a, b) for a, b in zip(sizes[:-1], sizes[1:], strict=True)],
         term_poles=None if np.array_equal(term_poles, np.arange(starts[-1])) else term_poles,
         proj_res=[t[2] for t in distinct], right=[t[3] for t in distinct] if keep_modal else None,
-        surface_weights=weights, power_weights=_power_weights(weights),
+        surface_weights=weights, power_layout=_power_layout(weights),
         term_of=np.array(term_of), incoherent=incoherent, coherent=coherent,
         coherent_pairs=pairs, singular=singular)
 
@@ -646,20 +645,35 @@ def chunk_responses(kern: GroupKernel, frequency, y_track, inv_mass, keep_modal:
             yield sl, fc, q, h
 
 
-def _power_weights(surface_weights):
-    """W (sparse, term × 4, Σ_t columns_t): W @ |q|ᵀ² are the terms' mean-square densities
-    (radial, axial, contact, web_centre) of their columns side by side (:func:`_column_power`
-    of each)."""
-    rows, cols, data, start = [], [], [], 0
-    for t, w in enumerate(surface_weights):
-        width = w.shape[0]
-        r, c = np.meshgrid(np.arange(width), np.arange(2), indexing="ij")
-        rows += [start + r.ravel(), start + width + np.arange(2)]
-        cols += [4 * t + c.ravel(), 4 * t + 2 + np.arange(2)]
-        data += [w.ravel(), np.ones(2)]
-        start += width + 2
-    return scipy.sparse.csr_matrix((np.concatenate(data), (np.concatenate(cols),
-                                    np.concatenate(rows))), shape=(4 * len(surface_weights), start))
+@dataclass(frozen=True)
+class PowerLayout:
+    """Where each term's columns lie among all terms' columns side by side: ``surface``
+    (term, 2) the first and end column of its joint-factor surface columns, ``weights`` their
+    radial and axial weights D (width, 2) per term, ``points`` (term, 2) its two point
+    columns (right after its surface columns)."""
+
+    surface: np.ndarray
+    weights: list
+    points: np.ndarray
+
+    def powers(self, square: np.ndarray) -> np.ndarray:
+        """The terms' mean-square densities (term, node, 4) = (radial, axial, contact,
+        web_centre) of the squared columns ``square`` (column, node): :func:`_column_power` of
+        every term at once (Dᵀ of each term times its rows of ``square``)."""
+        out = np.empty((len(self.weights), 4, square.shape[1]))
+        for t, ((a, b), w) in enumerate(zip(self.surface, self.weights, strict=True)):
+            np.matmul(w.T, square[a:b], out=out[t, :2])
+        out[:, 2:] = square[self.points]
+        return out.transpose(0, 2, 1)
+
+
+def _power_layout(surface_weights) -> PowerLayout:
+    """:class:`PowerLayout` of terms with the joint-factor weights ``surface_weights`` (each
+    (width, 2))."""
+    widths = np.array([w.shape[0] for w in surface_weights])
+    starts = np.concatenate([[0], np.cumsum(widths + 2)[:-1]])
+    return PowerLayout(np.stack([starts, starts + widths], axis=1), list(surface_weights),
+                       (starts + widths)[:, None] + np.arange(2))
 
 
 def _column_power(q: np.ndarray, surface_weights: np.ndarray) -> np.ndarray:
@@ -794,7 +808,7 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
             f2 = w0 @ np.concatenate([f2 * g[:, None], f2], axis=1)        # (band, 4)
             square = np.square(q.real.T)
             square += np.square(q.imag.T)
-            power = (kern.power_weights @ square).reshape(-1, 4, f.size).transpose(0, 2, 1)
+            power = kern.power_layout.powers(square)                        # (term, F, 4)
             q = [q[:, part] for part in kern.column_slices]
             for m in group:
                 i = index[m]
