@@ -867,11 +867,8 @@ def _shifted_band_sums(quad: quadrature.Quadrature, lower, upper, shifts, sl, va
     them on the uniform grid); on the adaptive rule every shift's band of every node at once."""
     if quad.kind == "uniform":
         return np.stack([band_matrix(s, sl) @ v for s, v in zip(shifts, values, strict=True)])
-    moved = np.abs(quad.frequency[sl][None, :] + np.asarray(shifts)[:, None])
-    band = np.searchsorted(upper, moved, side="left")
-    inside = band < lower.size
-    inside[inside] &= moved[inside] > lower[band[inside]]
-    k, node = np.nonzero(inside)
+    band = quad.node_bands(lower, upper, np.asarray(shifts)[:, None], sl)
+    k, node = np.nonzero(band >= 0)
     flat = (k * lower.size + band[k, node]).astype(np.intp)
     weighted = values[k, node] * quad.weight[sl][node, None]
     out = np.zeros((len(shifts) * lower.size, values.shape[-1]))

@@ -98,7 +98,6 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     return 1j * values, right / phase[:, None], left * phase[:, None]
 
 
-
 def decoupled_pole_residue(system: rotation.ModalSystem, omega: float):
     """:func:`pole_residue` of a system of uncoupled modes (M̃ = I and C_d, K_d diagonal: the
     non-rotating and moving-load models), in closed form; None if the modes couple.

@@ -105,15 +105,24 @@ class Quadrature:
             if shifted[0] - 0.5 * self.step < 0:
                 w = w + bands.band_weights(shifted, -upper, -lower)
             return w.tocsr()[:, nodes]
-        moved = np.abs(self.frequency[nodes] + shift_hz)
-        weight = self.weight[nodes]
+        band = self.node_bands(lower, upper, shift_hz, nodes)
+        out = np.zeros((lower.size, band.size))
+        cols = np.flatnonzero(band >= 0)
+        out[band[cols], cols] = self.weight[nodes][cols]
+        return out
+
+    def node_bands(self, lower, upper, shift_hz=0.0, nodes: slice = slice(None)) -> np.ndarray:
+        """Adaptive rule: the band of each of the nodes ``nodes`` moved to |f + shift| (the
+        index into ``lower``/``upper``; −1 outside every band; no node lies on an edge).
+        ``shift_hz`` a number, or an array broadcast against the nodes ((shift, 1): one row of
+        bands per shift)."""
+        lower = np.atleast_1d(np.asarray(lower, dtype=float))
+        upper = np.atleast_1d(np.asarray(upper, dtype=float))
+        moved = np.abs(self.frequency[nodes] + np.asarray(shift_hz, dtype=float))
         band = np.searchsorted(upper, moved, side="left")
         inside = band < lower.size
         inside[inside] &= moved[inside] > lower[band[inside]]
-        out = np.zeros((lower.size, moved.size))
-        cols = np.flatnonzero(inside)
-        out[band[cols], cols] = weight[cols]
-        return out
+        return np.where(inside, band, -1)
 
     def bands_covered(self, lower, upper) -> np.ndarray:
         """Whether each band lies wholly inside the integration range."""
