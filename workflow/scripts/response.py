@@ -22,6 +22,7 @@ start = time.perf_counter()
 roughness = datasets.read(sm.input.roughness)
 contact_filter = datasets.read(sm.input.contact_filter)
 shared_read = time.perf_counter() - start
+bodies = {}  # rigid_body.nc by path
 log.info(f"{speed:g} km/h: {len(sm.params.wheels)} wheels; start-up {startup:.2f} s CPU, "
          f"roughness and contact filter read in {shared_read:.2f} s")
 for wheel, output in zip(sm.params.wheels, sm.output, strict=True):
@@ -30,7 +31,11 @@ for wheel, output in zip(sm.params.wheels, sm.output, strict=True):
     modes = datasets.read(files["modes"], drop=["boundary_shape"])  # radiation only
     rigid, inputs = params["wheelset_rigid_body"], [files["modes"]]
     if rigid is not None:  # null mass/roll inertia: from the wheelset mesh (rule rigid_body)
-        body = datasets.read(files["rigid_body"]) if files["rigid_body"] else None
+        body = None
+        if files["rigid_body"]:  # one file for the study's hub-clamped wheels: read once
+            if files["rigid_body"] not in bodies:
+                bodies[files["rigid_body"]] = datasets.read(files["rigid_body"])
+            body = bodies[files["rigid_body"]]
         rigid = mobility.rigid_body_terms(rigid, body)
         inputs += [files["rigid_body"]] if body is not None else []
     loaded = time.perf_counter()
