@@ -34,62 +34,30 @@ rule critical_speeds_table:
         "../scripts/critical_speeds_table.py"
 
 
+def rotation_caption(path):
+    """The report caption of a rotation figure: Figs 2-4 their own, campbell_{wheel} one."""
+    stem = os.path.splitext(os.path.basename(path))[0]
+    return "../report/" + {"fig02_frequency_shift_gyroscopic": "fig02.rst",
+                           "fig03_frequency_shift_stress_stiffening": "fig03.rst",
+                           "fig04_wheelset_modes_n0_n1": "fig04.rst"}.get(stem, "campbell.rst")
+
+
 rule figure_campbell:
+    # one job draws the Campbell diagrams of every wheel and Figs 2-4: a job per figure would
+    # pay ~1.5 s of imports for ~0.5 s of drawing
     input:
-        campbell=f"{RESULTS}/{{wheel}}/campbell.nc",
+        campbell=expand(f"{RESULTS}/{{wheel}}/campbell.nc", wheel=WHEELS),
         code=code_of("scripts/figure_campbell.py"),
     output:
-        report(f"{RESULTS}/figures/campbell_{{wheel}}.png",
-               caption="../report/campbell.rst", category="Rotation"),
+        [report(path, caption=rotation_caption(path), category="Rotation")
+         for path in rotation_figures()],
+    params:
+        wheels=WHEELS,
+        figure_wheels={"wheel": FIGURES["wheel"], "wheelset": FIGURES["wheelset"]},
     log:
-        "logs/figures/campbell_{wheel}.log",
+        "logs/figures/campbell.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figure_campbell/{{wheel}}.tsv"
-    script:
-        "../scripts/figure_campbell.py"
-
-
-rule figure_frequency_shift_gyroscopic:
-    input:
-        campbell=f"{RESULTS}/{FIGURES['wheel']}/campbell.nc",
-        code=code_of("scripts/figure_campbell.py"),
-    output:
-        report(f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
-               caption="../report/fig02.rst", category="Rotation"),
-    log:
-        "logs/figures/fig02.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/fig02.tsv"
-    script:
-        "../scripts/figure_campbell.py"
-
-
-rule figure_frequency_shift_stress_stiffening:
-    input:
-        campbell=f"{RESULTS}/{FIGURES['wheel']}/campbell.nc",
-        code=code_of("scripts/figure_campbell.py"),
-    output:
-        report(f"{RESULTS}/figures/fig03_frequency_shift_stress_stiffening.png",
-               caption="../report/fig03.rst", category="Rotation"),
-    log:
-        "logs/figures/fig03.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/fig03.tsv"
-    script:
-        "../scripts/figure_campbell.py"
-
-
-rule figure_wheelset_modes_n0_n1:
-    input:
-        campbell=f"{RESULTS}/{FIGURES['wheelset']}/campbell.nc",
-        code=code_of("scripts/figure_campbell.py"),
-    output:
-        report(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png",
-               caption="../report/fig04.rst", category="Rotation"),
-    log:
-        "logs/figures/fig04.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/fig04.tsv"
+        f"{RESULTS}/benchmarks/figure_campbell.tsv"
     script:
         "../scripts/figure_campbell.py"
 

@@ -13,6 +13,7 @@ SRC = "src/rollnoise"
 WHEELS = config["study"]["wheels"]
 RESULTS = config.get("results_dir", "results")
 FIGURES = config["figures"]  # the wheels and speeds of the single-wheel figures
+BEM_WHEELS = [wheel for wheel in WHEELS if own_radiation(config, wheel)]  # their own BEM
 
 CONFIG_SOURCE = str(CONFIG_SOURCES)  # CONFIG_SOURCES (Snakefile): the merged config files
 check_config(config, source=CONFIG_SOURCES)
@@ -76,7 +77,7 @@ def all_outputs():
             f"{RESULTS}/figures/mesh_{wheel}.png",
             f"{RESULTS}/figures/mode_shapes_{wheel}.png",
         ]
-        if own_radiation(config, wheel):
+        if wheel in BEM_WHEELS:
             out += [f"{RESULTS}/{wheel}/radiation.nc",
                     f"{RESULTS}/figures/radiation_efficiency_{wheel}.png"]
     out += campbell_outputs()  # workflow/rules/campbell.smk
@@ -99,11 +100,10 @@ def all_outputs():
 
 
 # Helpers of the campbell stage (rules in workflow/rules/campbell.smk)
-def campbell_outputs():
-    """Final outputs of the rotation stage for all_outputs()."""
+def rotation_figures():
+    """The figures of the rotation stage: every wheel's Campbell diagram, Figs 2 and 3 (of
+    ``figures.wheel``) and Fig. 4 (of ``figures.wheelset``) where those wheels are studied."""
     out = [f"{RESULTS}/figures/campbell_{wheel}.png" for wheel in WHEELS]
-    out.append(f"{RESULTS}/tables/critical_speeds.csv")
-    out.append(f"{RESULTS}/reports/results_rotation.md")
     if FIGURES["wheel"] in WHEELS:
         out += [
             f"{RESULTS}/figures/fig02_frequency_shift_gyroscopic.png",
@@ -112,6 +112,12 @@ def campbell_outputs():
     if FIGURES["wheelset"] in WHEELS:
         out.append(f"{RESULTS}/figures/fig04_wheelset_modes_n0_n1.png")
     return out
+
+
+def campbell_outputs():
+    """Final outputs of the rotation stage for all_outputs()."""
+    return rotation_figures() + [f"{RESULTS}/tables/critical_speeds.csv",
+                                 f"{RESULTS}/reports/results_rotation.md"]
 
 
 # Helpers of the mobility stage (rules in workflow/rules/mobility.smk)

@@ -18,15 +18,18 @@ rule mesh:
 
 
 rule figure_mesh:
+    # one job draws every wheel's mesh: a job per wheel would pay ~1.5 s of imports each
     input:
-        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
+        mesh=expand(f"{RESULTS}/{{wheel}}/mesh.nc", wheel=WHEELS),
         code=code_of("scripts/figure_mesh.py"),
     output:
-        report(f"{RESULTS}/figures/mesh_{{wheel}}.png", caption="../report/mesh.rst",
-               category="Mesh"),
+        [report(f"{RESULTS}/figures/mesh_{wheel}.png", caption="../report/mesh.rst",
+                category="Mesh", subcategory=wheel) for wheel in WHEELS],
+    params:
+        wheels=WHEELS,
     log:
-        "logs/figure_mesh/{wheel}.log",
+        "logs/figure_mesh.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figure_mesh/{{wheel}}.tsv"
+        f"{RESULTS}/benchmarks/figure_mesh.tsv"
     script:
         "../scripts/figure_mesh.py"

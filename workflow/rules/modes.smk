@@ -23,31 +23,38 @@ rule modes:
         "../scripts/modes.py"
 
 
+# the tables and figures of every wheel in one job each: a job per wheel would pay ~1.5 s of
+# imports for a fraction of a second of work
 rule natural_frequency_table:
     input:
-        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        modes=expand(f"{RESULTS}/{{wheel}}/modes.nc", wheel=WHEELS),
         code=code_of("scripts/natural_frequency_table.py"),
     output:
-        f"{RESULTS}/tables/natural_frequencies_{{wheel}}.csv",
+        [f"{RESULTS}/tables/natural_frequencies_{wheel}.csv" for wheel in WHEELS],
+    params:
+        wheels=WHEELS,
     log:
-        "logs/natural_frequency_table/{wheel}.log",
+        "logs/natural_frequency_table.log",
     benchmark:
-        f"{RESULTS}/benchmarks/natural_frequency_table/{{wheel}}.tsv"
+        f"{RESULTS}/benchmarks/natural_frequency_table.tsv"
     script:
         "../scripts/natural_frequency_table.py"
 
 
 rule figure_mode_shapes:
     input:
-        mesh=f"{RESULTS}/{{wheel}}/mesh.nc",
-        modes=f"{RESULTS}/{{wheel}}/modes.nc",
+        mesh=expand(f"{RESULTS}/{{wheel}}/mesh.nc", wheel=WHEELS),
+        modes=expand(f"{RESULTS}/{{wheel}}/modes.nc", wheel=WHEELS),
         code=code_of("scripts/figure_mode_shapes.py"),
     output:
-        report(f"{RESULTS}/figures/mode_shapes_{{wheel}}.png",
-               caption="../report/mode_shapes.rst", category="Modes"),
+        [report(f"{RESULTS}/figures/mode_shapes_{wheel}.png",
+                caption="../report/mode_shapes.rst", category="Modes", subcategory=wheel)
+         for wheel in WHEELS],
+    params:
+        wheels=WHEELS,
     log:
-        "logs/figure_mode_shapes/{wheel}.log",
+        "logs/figure_mode_shapes.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figure_mode_shapes/{{wheel}}.tsv"
+        f"{RESULTS}/benchmarks/figure_mode_shapes.tsv"
     script:
         "../scripts/figure_mode_shapes.py"

@@ -24,16 +24,19 @@ rule radiation:
 
 
 rule figure_radiation_efficiency:
+    # one job for the wheels with their own BEM (a job each would pay ~1.5 s of imports)
     input:
-        radiation=f"{RESULTS}/{{wheel}}/radiation.nc",
+        radiation=[f"{RESULTS}/{wheel}/radiation.nc" for wheel in BEM_WHEELS],
         code=code_of("scripts/figure_radiation_efficiency.py"),
     output:
-        report(f"{RESULTS}/figures/radiation_efficiency_{{wheel}}.png",
-               caption="../report/radiation_efficiency.rst", category="Radiation",
-               subcategory="{wheel}"),
+        [report(f"{RESULTS}/figures/radiation_efficiency_{wheel}.png",
+                caption="../report/radiation_efficiency.rst", category="Radiation",
+                subcategory=wheel) for wheel in BEM_WHEELS],
+    params:
+        wheels=BEM_WHEELS,
     log:
-        "logs/figure_radiation_efficiency/{wheel}.log",
+        "logs/figure_radiation_efficiency.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figure_radiation_efficiency/{{wheel}}.tsv"
+        f"{RESULTS}/benchmarks/figure_radiation_efficiency.tsv"
     script:
         "../scripts/figure_radiation_efficiency.py"

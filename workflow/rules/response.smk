@@ -79,33 +79,21 @@ rule figure_swl:
         "../scripts/figure_swl.py"
 
 
-rule figure_frames_velocity:
+rule figure_responses:
+    # Fig. 11 and the contact forces in one job (a job per figure would pay ~2 s of imports)
     input:
-        responses=figure_responses(FIGURES["frames_speeds_kmh"]),
+        frames=figure_responses(FIGURES["frames_speeds_kmh"]),
+        contact=figure_responses([FIGURES["speed_kmh"]]),
         code=code_of("scripts/figure_swl.py"),
     output:
-        report(f"{RESULTS}/figures/fig11_frames_velocity.png", category="Sound power",
-               caption="../report/sound_power.rst"),
+        frames=report(f"{RESULTS}/figures/fig11_frames_velocity.png", category="Sound power",
+                      caption="../report/sound_power.rst"),
+        contact=report(f"{RESULTS}/figures/contact_forces_{speed_label(FIGURES['speed_kmh'])}"
+                       ".png", category="Sound power", caption="../report/sound_power.rst"),
     log:
-        "logs/figures/fig11_frames_velocity.log",
+        "logs/figures/responses.log",
     benchmark:
-        f"{RESULTS}/benchmarks/fig11.tsv"
-    script:
-        "../scripts/figure_swl.py"
-
-
-rule figure_contact_forces:
-    input:
-        responses=figure_responses([FIGURES["speed_kmh"]]),
-        code=code_of("scripts/figure_swl.py"),
-    output:
-        report(f"{RESULTS}/figures/contact_forces_{speed_label(FIGURES['speed_kmh'])}.png",
-               category="Sound power",
-               caption="../report/sound_power.rst"),
-    log:
-        "logs/figures/contact_forces.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/contact_forces.tsv"
+        f"{RESULTS}/benchmarks/figure_responses.tsv"
     script:
         "../scripts/figure_swl.py"
 

@@ -67,47 +67,20 @@ rule table_track:
         "../scripts/table_track.py"
 
 
-rule figure_track_mobility:
+# the figures of a dataset in one job (a job per figure would pay ~1.5 s of imports)
+rule figure_track:
     input:
         track=f"{RESULTS}/track.nc",
         code=code_of("scripts/figure_track.py"),
     output:
-        report(f"{RESULTS}/figures/track_mobility.png", caption="../report/track_mobility.rst",
-               category="Track"),
+        mobility=report(f"{RESULTS}/figures/track_mobility.png",
+                        caption="../report/track_mobility.rst", category="Track"),
+        decay=report(f"{RESULTS}/figures/track_decay_rate.png",
+                     caption="../report/track_decay.rst", category="Track"),
     log:
-        "logs/figure_track_mobility.log",
+        "logs/figure_track.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figure_track_mobility.tsv"
-    script:
-        "../scripts/figure_track.py"
-
-
-rule figure_track_decay:
-    input:
-        track=f"{RESULTS}/track.nc",
-        code=code_of("scripts/figure_track.py"),
-    output:
-        report(f"{RESULTS}/figures/track_decay_rate.png", caption="../report/track_decay.rst",
-               category="Track"),
-    log:
-        "logs/figure_track_decay.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/figure_track_decay.tsv"
-    script:
-        "../scripts/figure_track.py"
-
-
-rule figure_contact_filter:
-    input:
-        contact_filter=f"{RESULTS}/contact_filter.nc",
-        code=code_of("scripts/figure_track.py"),
-    output:
-        report(f"{RESULTS}/figures/contact_filter.png", caption="../report/contact_filter.rst",
-               category="Track"),
-    log:
-        "logs/figure_contact_filter.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/figure_contact_filter.tsv"
+        f"{RESULTS}/benchmarks/figure_track.tsv"
     script:
         "../scripts/figure_track.py"
 
@@ -118,8 +91,10 @@ rule figure_roughness:
         contact_filter=f"{RESULTS}/contact_filter.nc",
         code=code_of("scripts/figure_track.py"),
     output:
-        report(f"{RESULTS}/figures/roughness.png", caption="../report/roughness.rst",
-               category="Track"),
+        contact_filter=report(f"{RESULTS}/figures/contact_filter.png",
+                              caption="../report/contact_filter.rst", category="Track"),
+        roughness=report(f"{RESULTS}/figures/roughness.png",
+                         caption="../report/roughness.rst", category="Track"),
     log:
         "logs/figure_roughness.log",
     benchmark:

@@ -1,5 +1,11 @@
-"""Rules figure_swl, figure_frames_velocity, figure_contact_forces (rollnoise.plots.swl)."""
+"""Rules figure_swl (the sound-power figures) and figure_responses (Fig. 11 and the contact
+forces) (rollnoise.plots.swl)."""
 from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
 
 from rollnoise import datasets
 from rollnoise.plots import swl as plots_swl
@@ -20,11 +26,10 @@ if sm.rule == "figure_swl":
     }
     figures = {path: plot[Path(path).stem](study) for path in sm.output}
 else:
-    responses = {float(r.attrs["speed_kmh"]): r for r in map(datasets.read, sm.input.responses)}
-    if sm.rule == "figure_frames_velocity":
-        figures = {sm.output[0]: plots_swl.plot_frames_velocity(responses)}
-    else:
-        figures = {sm.output[0]: plots_swl.plot_contact_forces(next(iter(responses.values())))}
+    responses = {float(r.attrs["speed_kmh"]): r for r in map(datasets.read, sm.input.frames)}
+    figures = {sm.output.frames: plots_swl.plot_frames_velocity(responses),
+               sm.output.contact: plots_swl.plot_contact_forces(datasets.read(sm.input.contact[0]))}
 for path, fig in figures.items():
     fig.savefig(path, dpi=150)
+    plt.close(fig)
     log.info(f"wrote {path}")
