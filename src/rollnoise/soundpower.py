@@ -118,22 +118,31 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
     if not set(n_needed) <= set(have):
         raise ValueError(f"radiation: harmonics {sorted(set(n_needed) - set(have))} missing "
                          "(config harmonics.max must match radiation.nc); rebuild radiation.nc")
-    powers = []
-    for resp in responses:
-        if model_kind == "efficiency":
-            ar = areas or {"radial": resp.attrs["S_radial"], "axial": resp.attrs["S_axial"]}
-            w = efficiency_power(resp["mean_square_velocity"],
+    speeds = [float(r.attrs["speed_kmh"]) for r in responses]
+    speed = xr.DataArray(speeds, dims="speed_kmh", name="speed_kmh")
+    if any(not np.array_equal(r["band"].values, first["band"].values) for r in responses):
+        raise ValueError("response: the speeds' datasets have different bands; rerun the "
+                         "response stage with one config")
+    if model_kind == "efficiency":
+        ar = areas or {"radial": first.attrs["S_radial"], "axial": first.attrs["S_axial"]}
+        if areas is None and any(r.attrs["S_radial"] != ar["radial"]
+                                 or r.attrs["S_axial"] != ar["axial"] for r in responses):
+            raise ValueError("response: the speeds' datasets have different surface areas "
+                             "(S_radial, S_axial); rerun the response stage from one modes.nc")
+        # every speed at once: the same element-wise products as one speed at a time
+        mean_square = first["mean_square_velocity"].expand_dims(speed_kmh=speeds).copy(
+            data=np.stack([r["mean_square_velocity"].values for r in responses]))
+        power = efficiency_power(mean_square,
                                  at_band_centres(radiation["sigma_radial"], centres),
                                  at_band_centres(radiation["sigma_axial"], centres), ar, rho0, c0)
-        else:
-            if "modal_velocity_cross_spectrum" not in resp:
-                raise ValueError("response: no modal_velocity_cross_spectrum; rerun the response "
-                                 "stage with radiation.model: modal")
-            w = modal_power(resp["modal_velocity_cross_spectrum"],
-                            at_band_centres(radiation["radiation_resistance"], centres))
-        powers.append(w.assign_coords(band=resp["band"].values))
-    speeds = [float(r.attrs["speed_kmh"]) for r in responses]
-    power = xr.concat(powers, dim=xr.DataArray(speeds, dims="speed_kmh", name="speed_kmh"))
+        power = power.assign_coords(speed_kmh=speed)
+    else:
+        if any("modal_velocity_cross_spectrum" not in r for r in responses):
+            raise ValueError("response: no modal_velocity_cross_spectrum; rerun the response "
+                             "stage with radiation.model: modal")
+        resistance = at_band_centres(radiation["radiation_resistance"], centres)
+        power = xr.concat([modal_power(r["modal_velocity_cross_spectrum"], resistance)
+                           for r in responses], dim=speed)
     power = power.transpose("model", "speed_kmh", "band", "n", "component")
     band_power = power.sum(("n", "component"))
     # C order, as it is read back from swl.nc: LWA summed from the stored band powers (the
