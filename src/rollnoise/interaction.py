@@ -355,11 +355,12 @@ def second_order_pairs(poles, right, left, contact):
 def _active_terms(mob: xr.Dataset, model: str, signed):
     """Per signed n the poles and residues of its modes below fmax, in second-order form
     where the modes are uncoupled: poles as rows (λ, λ', α) then (module doc, GroupKernel)."""
-    sel = mob.sel(model=model).sel(n=signed)
-    count = (sel["pole_count"].values if "pole_count" in sel
+    def picked(name):                 # one variable's rows (the dataset's sel copies all)
+        return mob[name].sel(model=model).sel(n=signed).values
+
+    count = (picked("pole_count") if "pole_count" in mob
              else np.full(len(signed), mob.sizes["pole"]))
-    values = [sel[v].values for v in ("poles", "modal_residue", "force_residue",
-                                      "contact_residue")]
+    values = [picked(v) for v in ("poles", "modal_residue", "force_residue", "contact_residue")]
     terms = [[v[k, :c] for v in values] for k, c in enumerate(count)]
     for t in terms:
         t[3] = t[3].reshape(-1, 4)
@@ -1049,11 +1050,10 @@ def _contact_terms(mob: xr.Dataset, model: str):
     """Poles λ_k (pole,) and contact residues C_k (pole, 2, 2) of every signed n below fmax,
     with the wheel's contact mobility Y_w(s) = s Σ_k C_k/(s − λ_k) + M/s (M the rigid-body
     inverse mass)."""
-    sel = mob.sel(model=model)
-    poles = sel["poles"].values
-    residues = sel["contact_residue"].values
-    if "pole_count" in sel:
-        keep = np.arange(poles.shape[-1]) < sel["pole_count"].values[:, None]
+    poles = mob["poles"].sel(model=model).values
+    residues = mob["contact_residue"].sel(model=model).values
+    if "pole_count" in mob:
+        keep = np.arange(poles.shape[-1]) < mob["pole_count"].sel(model=model).values[:, None]
     else:
         keep = np.ones(poles.shape, bool)
     return poles[keep], residues[keep].reshape(-1, 2, 2)
