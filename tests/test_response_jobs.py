@@ -1,6 +1,6 @@
-"""Granularity of the response stage (workflow/rules/response.smk): the main study runs one job
-per speed for all its wheels (one process start-up for the wheels); a study variant runs one
-job per wheel and speed that it changes, so that a variant of one wheel computes that wheel
+"""Granularity of the response stage (workflow/rules/response.smk, studies.smk): one job per
+speed for all the wheels it computes (one process start-up for the wheels): the main study's
+wheels, or those a study variant changes, so that a variant of one wheel computes that wheel
 only. Dry runs of the default config in a copy of the repository."""
 
 from __future__ import annotations
@@ -53,8 +53,28 @@ def test_a_variant_of_one_wheel_computes_that_wheel_only(repo):
     (repo / "one_wheel_studies.yaml").write_text("studies_dir: one_wheel_studies\n")
     jobs = dry_run(repo, "results/studies/web/thin/straight_web/swl.nc", "--configfile",
                    "config/config.yaml", "one_wheel_studies.yaml")
-    responses = [j for j in jobs if j.rule.endswith("response")]
-    assert responses and {j.rule for j in responses} == {"study_response"}
-    assert {j.wildcards["wheel"] for j in responses} == {"straight_web"}
+    assert "response" not in {j.rule for j in jobs}             # the main study's: none
+    responses = [j for j in jobs if j.rule.startswith("study_response")]
+    assert {j.rule for j in responses} == {"study_response_web_thin"}
+    assert len(responses) == 50                                 # one job per speed
     assert all(j.output == [f"results/studies/web/thin/straight_web/response/"
                             f"{j.wildcards['speed']}.nc"] for j in responses)
+
+
+@pytest.mark.workflow
+def test_a_variant_of_every_wheel_runs_one_job_per_speed(repo):
+    """A track variant changes every wheel's responses: one job per speed computes them all,
+    reading the main study's modes (the variant changes no wheel stage)."""
+    jobs = dry_run(repo, *[f"results/studies/pad_stiffness/soft_100MN/{w}/swl.nc"
+                           for w in WHEELS], "--configfile", "config/config.yaml",
+                   "--config", 'studies=["pad_stiffness"]')
+    responses = [j for j in jobs if j.rule.startswith("study_response")]
+    assert {j.rule for j in responses} == {"study_response_pad_stiffness_soft_100MN"}
+    assert len(responses) == 50
+    for job in responses:
+        speed = job.wildcards["speed"]
+        assert sorted(job.output) == sorted(
+            f"results/studies/pad_stiffness/soft_100MN/{w}/response/{speed}.nc" for w in WHEELS)
+        assert sorted(p for p in job.input if p.endswith("modes.nc")) == \
+            sorted(f"results/{w}/modes.nc" for w in WHEELS)
+        assert job.log == [f"logs/studies/pad_stiffness/soft_100MN/response/{speed}.log"]

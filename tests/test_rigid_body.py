@@ -79,9 +79,10 @@ def fresh_repo(tmp_path_factory):
 
 
 def _wheel_model_jobs(jobs, wheel, kind):
-    """Jobs of rule ``kind`` (mobility or response, or their study_ variants) that evaluate the
-    wheel models of ``wheel`` (a main-study response job does so for every study wheel)."""
-    return [j for j in jobs if j.rule.endswith(kind)
+    """Jobs of rule ``kind`` (mobility or response, or a variant's study_mobility or
+    study_response_{study}_{variant}) that evaluate the wheel models of ``wheel`` (a response
+    job does so for every wheel it computes)."""
+    return [j for j in jobs if (j.rule.endswith(kind) or j.rule.startswith(f"study_{kind}_"))
             and any(p.split("/")[-3] == wheel for p in j.output)]
 
 

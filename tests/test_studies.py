@@ -85,10 +85,13 @@ def test_studies_recompute_only_what_variants_change(tiny_study):
     for rule in ("study_profile", "study_mesh", "study_matrices", "study_modes"):
         assert [(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule[rule]] == \
             [("web_thickness", "thin")], rule
-    if "study_response" in by_rule:   # the SWL stage: responses only where a variant changes
-        assert {(j.wildcards["study"], j.wildcards["variant"]) for j in by_rule["study_response"]} \
-            == {("pad_stiffness", "soft"), ("pad_stiffness", "stiff"), ("web_thickness", "thin"),
-                ("radiation_model", "modal")}
+    # responses only where a variant changes them: one rule per such variant, named after it
+    responses = [j for j in jobs if j.rule.startswith("study_response")]
+    assert {(j.wildcards["study"], j.wildcards["variant"]) for j in responses} \
+        == {("pad_stiffness", "soft"), ("pad_stiffness", "stiff"), ("web_thickness", "thin"),
+            ("radiation_model", "modal")}
+    assert all(j.rule == f"study_response_{j.wildcards['study']}_{j.wildcards['variant']}"
+               for j in responses)
     # the radiation model is not a BEM parameter: the modal variant reuses the main radiation.nc
     assert [j.wildcards["variant"] for j in by_rule["study_radiation"]] == ["thin"]
     # every variant that reruns a response or a wheel's sound power gets its own totals; the
@@ -139,8 +142,10 @@ def test_radiation_model_study_reuses_the_bem(tiny_study):
     rules = {j.rule for j in jobs}
     # after the main study: the modal responses (with cross-spectra), their SWL, their totals
     # and the table
-    assert rules <= {"study_response", "study_swl", "study_total_swl", "study_table"}, rules
-    assert {j.wildcards["variant"] for j in jobs if j.rule == "study_response"} == {"modal"}
+    assert rules <= {"study_response_radiation_model_modal", "study_swl", "study_total_swl",
+                     "study_table"}, rules
+    assert {j.wildcards["variant"] for j in jobs if j.rule.startswith("study_response")} \
+        == {"modal"}
 
 
 @pytest.mark.workflow

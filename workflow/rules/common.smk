@@ -193,9 +193,9 @@ def radiation_input(w):
 
 def response_wheels(w):
     """The wheels of a response job: every wheel of the study at the job's speed (rule
-    response: one process start-up serves them all), or the one wheel of a variant's job
-    (rule study_response: a variant recomputes only the wheels it changes)."""
-    return [w.wheel] if hasattr(w, "wheel") else list(WHEELS)
+    response: one process start-up serves them all), or those a study variant changes
+    (its study_response rule, workflow/rules/studies.smk)."""
+    return variant_response_wheels(w.study, w.variant) if hasattr(w, "study") else list(WHEELS)
 
 
 def response_job_files(w):

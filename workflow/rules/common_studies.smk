@@ -2,6 +2,7 @@
 # the plan of which stages each variant recomputes (rollnoise.studies.StudyPlan, from the
 # stages' config slices in rollnoise.slices).
 import glob
+import re
 
 from rollnoise import studies as rollnoise_studies
 from rollnoise.config import ConfigError, validate_config
@@ -50,6 +51,30 @@ def study_log(stage):
 
 def study_benchmark(stage):
     return f"{RESULTS}/benchmarks/studies/{{study}}/{{variant}}/{_study_rel(stage, '.tsv')}"
+
+
+def variant_response_wheels(study, variant):
+    """The wheels whose responses ``variant`` of ``study`` recomputes (StudyPlan.touches)."""
+    return [wheel for wheel in WHEELS if PLAN.touches(study, variant, "response", wheel)]
+
+
+def variant_response_rules():
+    """(rule name, study, variant, wheels) of every variant that recomputes responses: one
+    rule each, so that one job per speed serves all the wheels the variant changes (rule
+    outputs cannot depend on a wildcard's value)."""
+    out = []
+    for study, table in STUDIES.items():
+        for variant in table.variants:
+            wheels = variant_response_wheels(study, variant)
+            if wheels:
+                name = re.sub(r"\W", "_", f"study_response_{study}_{variant}")
+                out.append((name, study, variant, wheels))
+    return out
+
+
+def study_response_output(wheel):
+    """A variant's response file of ``wheel`` (wildcards study, variant, speed)."""
+    return study_output("response").replace("{wheel}", wheel)
 
 
 def study_comparison(study):

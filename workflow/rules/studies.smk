@@ -52,9 +52,27 @@ use rule contact_filter as study_contact_filter with:
     output: study_output("contact_filter")
     log: study_log("contact_filter")
 
-use rule response as study_response with:   # one job per (wheel, speed) the variant changes
-    output: study_output("response")
-    log: study_log("response")
+# a variant's responses: one rule per variant (its wheels are the outputs), one job per speed
+# for all the wheels it changes, as in the main study; a variant of one wheel computes that one
+for _name, _study, _variant, _wheels in variant_response_rules():
+    rule:
+        name: _name
+        input:
+            unpack(response_job_inputs),
+            code=code_of("scripts/response.py"),
+        output:
+            **{wheel: study_response_output(wheel) for wheel in _wheels},
+        params:
+            wheels=response_wheels,
+            files=response_job_files,
+            config_slices=stage_slices("response", response_wheels),
+        wildcard_constraints:
+            study=re.escape(_study),
+            variant=re.escape(_variant),
+        cache: True
+        log: "logs/studies/{study}/{variant}/response/{speed}.log"
+        script:
+            "../scripts/response.py"
 
 use rule swl as study_swl with:
     output: study_output("swl")
