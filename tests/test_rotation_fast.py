@@ -191,3 +191,132 @@ def test_critical_speeds_without_effects_are_f0_over_n():
         expected = np.where(expected <= 4000.0, expected, np.nan)
         np.testing.assert_allclose(_critical_or_nan(crit, n), expected,
                                    rtol=1e-12)
+
+
+# --------------------------------------------------------------------------------------------
+# Non-gyroscopic eigenpairs, modal-form MAC, dominant assignments
+# --------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("effects", [(), ("centrifugal",), ("centrifugal", "stress_stiffening")])
+def test_nongyroscopic_state_eigen_has_the_roots_of_the_state_matrix(effects):
+    """ω² q = K_d q from the m×m eigh equals the general 2m state problem, also with the
+    unstable pair ±i√(−λ) of spun rigid-body modes (K_d indefinite); +√λ in columns k."""
+    modes = coupled_modes(rigid=True)
+    omega = rot.angular_speed(np.array([0.0, 120.0, 500.0]), R0)
+    for n in range(5):
+        system = rot.modal_system(modes, n, "lagrangian", effects)
+        values, q = rot.nongyroscopic_state_eigen(system, omega)
+        ref = np.linalg.eigvals(rot.state_matrix(system, omega))
+        scale = np.abs(ref).max()
+        for s in range(len(omega)):
+            # every general root has a fast root within round-off (and vice versa: 2m each)
+            gap = np.abs(ref[s][:, None] - values[s][None, :])
+            assert gap.min(axis=1).max() < 1e-12 * scale
+            assert gap.min(axis=0).max() < 1e-12 * scale
+            k_d = system.stiffness_matrix(omega[s])[0]
+            residual = -(values[s] ** 2)[None, :] * q[s] + k_d @ q[s]
+            assert np.abs(residual).max() < 1e-12 * scale**2
+        size = len(system.omega0)
+        np.testing.assert_array_equal(values[:, size:], -values[:, :size])
+        assert np.all(values[:, :size].imag >= 0) and np.all(values[:, :size].real >= 0)
+    spun = rot.modal_system(modes, 1, "lagrangian", ("centrifugal",))
+    assert np.abs(rot.nongyroscopic_state_eigen(spun, omega[1:])[0].imag).max() > 0
+    assert rot.nongyroscopic_state_eigen(rot.modal_system(modes, 1, "lagrangian"), omega) is None
+
+
+def _jacobi_eigenvalues(matrix, sweeps=30):
+    """Eigenvalues of a real symmetric matrix by cyclic Jacobi rotations in extended
+    precision (np.longdouble): the reference for graded matrices."""
+    a = np.array(matrix, dtype=np.longdouble)
+    size = len(a)
+    for _ in range(sweeps):
+        for p in range(size - 1):
+            for r in range(p + 1, size):
+                if a[p, r] == 0:
+                    continue
+                theta = (a[r, r] - a[p, p]) / (2 * a[p, r])
+                t = np.sign(theta) / (abs(theta) + np.sqrt(theta * theta + 1)) if theta else 1
+                c = 1 / np.sqrt(t * t + 1)
+                rotation = np.eye(size, dtype=np.longdouble)
+                rotation[p, p] = rotation[r, r] = c
+                rotation[p, r], rotation[r, p] = t * c, -t * c
+                a = rotation.T @ a @ rotation
+    return np.sort(np.diag(a))
+
+
+def test_nongyroscopic_state_eigen_keeps_small_roots_accurate():
+    """Graded K_d = G C G (G = diag(1e-2 … 1e4), C well conditioned: λ from 6e-5 to 1e8, as
+    rigid-body modes beside stiff ones): the roots √λ equal those of an extended-precision
+    Jacobi solve to 1e-12 of themselves; √ of the eigh eigenvalue misses the smallest by
+    more than 1e-9."""
+    rng = np.random.default_rng(2)
+    grading = np.geomspace(1e-2, 1e4, 6)
+    coupling = rng.standard_normal((6, 6)) * 0.3
+    k_d = grading[:, None] * ((coupling + coupling.T) / 2 + np.eye(6)) * grading[None, :]
+    exact = np.sqrt(_jacobi_eigenvalues(k_d).astype(float))
+    modes = coupled_modes(n_max=0, size=6)
+    system = rot.replace(rot.modal_system(modes, 0, "lagrangian", ()), stiffness=k_d)
+    values, _ = rot.nongyroscopic_state_eigen(system, 0.0)
+    np.testing.assert_allclose(np.sort(values[0, :6].real), exact, rtol=1e-12)
+    plain = np.sqrt(np.linalg.eigvalsh(k_d))
+    assert abs(plain[0] / exact[0] - 1) > 1e-9                 # the test can fail
+
+
+def _explicit_states(values, q, omega0):
+    """Unit scaled states (S q, ω q)/‖·‖, written out: (speed, 2m, 2m)."""
+    scale = rot.state_scale(omega0)
+    states = np.concatenate([scale[None, :, None] * q, values[:, None, :] * q], axis=1)
+    return states / np.linalg.norm(states, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("effects", [(), ("centrifugal",), ("gyroscopic", "centrifugal"),
+                                     rot.EFFECTS])
+def test_modal_step_assurance_equals_the_mac_of_explicit_states(effects):
+    """MAC from the two m-row products (shared by both frames) equals the MAC of the explicit
+    unit states of consecutive speeds, for real (eigh), duplicated (non-gyroscopic) and
+    complex (general eig, spun rigid modes) eigenvectors."""
+    modes = coupled_modes(rigid=True)
+    grid = rot.angular_speed(np.linspace(0.0, 500.0, 12), R0)
+    for n in (0, 1, 3):
+        system = rot.modal_system(modes, n, "lagrangian", effects)
+        values, q = rot.lagrangian_modal_eigen(system, grid)
+        frames = [rot.frame_frequencies(values, n, grid, f) for f in rot.FRAMES]
+        got = rot.modal_step_assurance(frames, q, system.omega0, chunk=5)
+        for w, mac in zip(frames, got, strict=True):
+            states = _explicit_states(w, q, system.omega0)
+            previous = [rot.reference_states(system.omega0)] + list(states[:-1])
+            expected = np.stack([rot.modal_assurance(p, v) for p, v in zip(previous, states,
+                                                                            strict=True)])
+            np.testing.assert_allclose(mac, expected, rtol=0, atol=1e-12)
+
+
+def _lsa_order(mac):
+    """Branch order by linear_sum_assignment at every speed, rows = previous branches."""
+    from scipy.optimize import linear_sum_assignment
+
+    order, rows = [], np.arange(mac.shape[1])
+    for step in mac:
+        rows = linear_sum_assignment(-step[rows])[1]
+        order.append(rows)
+    return np.array(order)
+
+
+def test_assign_branches_equals_linear_sum_assignment_at_every_speed():
+    """The row-maximum shortcut returns linear_sum_assignment's order at every step: random
+    near-permutation MAC matrices, with steps where two rows want one column, exact ties and
+    maxima closer than the margin (those must go to linear_sum_assignment)."""
+    rng = np.random.default_rng(7)
+    size, speeds = 9, 40
+    mac = rng.uniform(0.0, 0.3, (speeds, size, size))
+    for s in range(speeds):
+        mac[s, np.arange(size), rng.permutation(size)] += 0.6
+    mac[5, 2] = mac[5, 3]                    # exact tie of two rows
+    mac[9, 4, :] = 0.5                       # a flat row
+    best = mac[13, 1].argmax()
+    mac[13, 1, (best + 1) % size] = mac[13, 1, best] - 1e-12
+    dominant = rot.dominant_assignment(mac)
+    assert np.all(dominant[[5, 9, 13], 0] == -1)
+    assert np.count_nonzero(dominant[:, 0] >= 0) >= speeds - 3
+    np.testing.assert_array_equal(rot.assign_branches(mac), _lsa_order(mac))
+    # the shortcut alone (without the fallback) would differ where it declines
+    greedy = np.argmax(mac, axis=2)
+    assert len({tuple(r) for r in greedy[5:6]}) == 1 and len(set(greedy[5])) < size

@@ -350,49 +350,76 @@ def symmetric_state_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.nd
     return values.astype(complex), vectors[:, size:, :]
 
 
+def nongyroscopic_state_eigen(system: ModalSystem,
+                              omega) -> tuple[np.ndarray, np.ndarray] | None:
+    """Undamped Lagrangian free response without gyroscopic coupling, or None.
+
+    With G̃_n = 0 and no damping eq. (26) is ω² q = K_d q with real symmetric K_d: the m
+    eigenpairs (λ_k, q_k) of K_d (``eigh``, m×m instead of the 2m state problem) give the 2m
+    roots ω = +√λ_k (columns k) and −√λ_k (columns m + k), both with eigenvector q_k; a
+    negative λ_k (spin softening beyond the stiffness) gives the unstable pair ±i√(−λ_k),
+    +i first as in the general solver's conjugate pairs. λ_k is taken as the Rayleigh quotient
+    q_kᵀ K_d q_k: the eigenvector error of ``eigh`` enters it squared, so small λ_k (rigid-body
+    modes, |λ| ≪ ‖K_d‖) keep their relative accuracy, which the eigenvalues of ``eigh``
+    (absolute error ε‖K_d‖) and their square roots lose. Returns (ω (speed, 2m), complex;
+    q (speed, m, 2m), real); None when the system is damped, gyroscopic, not in the
+    Lagrangian frame or not real in the tilde form.
+    """
+    if system.frame != "lagrangian" or np.any(system.damping) or np.any(system.gyroscopic):
+        return None
+    if not np.allclose(system.mass, np.eye(len(system.mass))):
+        return None
+    k_d = _real_part(system.stiffness_matrix(omega))
+    if k_d is None:
+        return None
+    _, q = np.linalg.eigh(k_d)
+    rayleigh = np.sum(q * (k_d @ q), axis=1)                          # (speed, m)
+    root = np.sqrt(rayleigh.astype(complex))
+    return np.concatenate([root, -root], axis=1), np.concatenate([q, q], axis=2)
+
+
 def lagrangian_modal_eigen(system: ModalSystem, omega) -> tuple[np.ndarray, np.ndarray]:
     """Lagrangian ω_k (speed, 2m) and modal eigenvectors q (speed, m, 2m) of eq. (26).
 
-    :func:`symmetric_state_eigen` where it applies, else :func:`state_eigen`.
+    :func:`nongyroscopic_state_eigen` or :func:`symmetric_state_eigen` where one applies,
+    else :func:`state_eigen`.
     """
-    fast = symmetric_state_eigen(system, omega)
-    if fast is not None:
-        return fast
+    for fast_eigen in (nongyroscopic_state_eigen, symmetric_state_eigen):
+        fast = fast_eigen(system, omega)
+        if fast is not None:
+            return fast
     values, vectors = state_eigen(system, omega)
     size = len(system.omega0)
     return values, vectors[:, :size, :] / state_scale(system.omega0)[None, :, None]
 
 
-def frame_states(values: np.ndarray, q: np.ndarray, omega0: np.ndarray, n: int, omega,
-                 frame: str) -> tuple[np.ndarray, np.ndarray]:
-    """Frequencies and unit scaled states (S q, ω q) in ``frame`` from Lagrangian eigenpairs.
+def frame_frequencies(values: np.ndarray, n: int, omega, frame: str) -> np.ndarray:
+    """Frequencies (speed, 2m) in ``frame`` from Lagrangian ones.
 
     The Eulerian equations (eq. 21) are the Lagrangian ones (eq. 14) with ω_L = ω_E + nΩ
     (substitute and expand: the frame terms cancel), so both frames have the same modal
     eigenvectors q and ω_E = ω_L − nΩ; only the state (S q, ω q) differs.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    if check_frame(frame) == "eulerian":
-        values = values - n * omega[:, None]
-    w = values.real if np.isrealobj(q) and not np.any(values.imag) else values
-    states = np.concatenate([state_scale(omega0)[None, :, None] * q, w[:, None, :] * q],
-                            axis=1)
-    return values, states / np.linalg.norm(states, axis=1, keepdims=True)
+    return values - n * omega[:, None] if check_frame(frame) == "eulerian" else values
+
+
+def reference_pairs(omega0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The non-rotating modes as eigenpairs (ω (2m,), q (m, 2m)): m forward-time (+ω0, e_k),
+    then m (−ω0, e_k); rigid modes (|ω0| < 2π·1 Hz) with ±2π·1 Hz.
+
+    Column k is the branch continuing +ω0_k of harmonic n; column m + k, whose negative
+    frequency is the −n wave of the same mode.
+    """
+    w = np.where(np.abs(omega0) >= RIGID_OMEGA, omega0, RIGID_OMEGA).real
+    eye = np.eye(len(omega0))
+    return np.concatenate([w, -w]), np.hstack([eye, eye])
 
 
 def reference_states(omega0: np.ndarray) -> np.ndarray:
-    """Scaled states of the non-rotating modes, columns: m forward-time (+ω0) then m (−ω0).
-
-    Column k is (S e_k, ω0_k e_k)/norm (the branch continuing +ω0_k of harmonic n); column m + k
-    is (S e_k, −ω0_k e_k)/norm, whose negative frequency is the −n wave of the same mode.
-    """
-    size = len(omega0)
-    scale = state_scale(omega0)
-    eye = np.eye(size)
-    w = np.where(np.abs(omega0) >= RIGID_OMEGA, omega0, RIGID_OMEGA)
-    plus = np.vstack([eye * scale, eye * w])
-    minus = np.vstack([eye * scale, -eye * w])
-    ref = np.hstack([plus, minus]).astype(complex)
+    """Unit scaled states (S q, ω q) of :func:`reference_pairs`, columns (2m, 2m)."""
+    w, q = reference_pairs(omega0)
+    ref = np.vstack([state_scale(omega0)[:, None] * q, w[None, :] * q]).astype(complex)
     return ref / np.linalg.norm(ref, axis=0)
 
 
@@ -404,22 +431,122 @@ def modal_assurance(reference: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     return num / den
 
 
+def step_assurance(vectors: np.ndarray, reference: np.ndarray,
+                   chunk: int = 64) -> np.ndarray:
+    """MAC of each speed's eigenvectors with those of the speed before (the first speed with
+    ``reference``): (speed, previous vector, vector), for unit columns, where MAC_jk of
+    :func:`modal_assurance` is |r_j^H v_k|². Stacked products in chunks of speeds."""
+    out = np.empty((vectors.shape[0], reference.shape[1], vectors.shape[2]))
+    out[0] = np.abs(reference.conj().T @ vectors[0]) ** 2
+    for start in range(1, vectors.shape[0], chunk):
+        stop = min(start + chunk, vectors.shape[0])
+        left = np.conj(np.swapaxes(vectors[start - 1:stop - 1], 1, 2))
+        out[start:stop] = np.abs(left @ vectors[start:stop]) ** 2
+    return out
+
+
+def _overlaps(left: np.ndarray, right: np.ndarray, weight: np.ndarray) -> tuple[np.ndarray,
+                                                                                np.ndarray]:
+    """(leftᴴ diag(weight) right, leftᴴ right), stacked; each product once for the columns
+    k and m + k that share their eigenvector (:func:`nongyroscopic_state_eigen`)."""
+    half = left.shape[-1] // 2
+    if (left.shape[-1] % 2 == 0 and right.shape[-1] == left.shape[-1]
+            and np.array_equal(left[..., :half], left[..., half:])
+            and np.array_equal(right[..., :half], right[..., half:])):
+        weighted, plain = _overlaps(left[..., :half], right[..., :half], weight)
+        return np.tile(weighted, (2, 2)), np.tile(plain, (2, 2))
+    adjoint = np.conj(np.swapaxes(left, -1, -2))
+    return adjoint @ (weight[:, None] * right), adjoint @ right
+
+
+def modal_step_assurance(values: Sequence[np.ndarray], q: np.ndarray, omega0: np.ndarray,
+                         chunk: int = 32) -> list[np.ndarray]:
+    """:func:`step_assurance` of the unit states x = (S q, ω q)/‖·‖ of eigenpairs (ω, q),
+    from :func:`reference_pairs` on, for several frequency sets ``values`` (speed, 2m) that
+    share the eigenvectors q (speed, m, 2m) (the frames, :func:`frame_frequencies`).
+
+    x_jᴴ x_k = (q_jᴴ S² q_k + conj(ω_j) ω_k q_jᴴ q_k) / (‖x_j‖ ‖x_k‖) with
+    ‖x‖² = ‖S q‖² + |ω|² ‖q‖²: the two m-row products serve every frame, where the states
+    would need one 2m-row product per frame. Chunks of speeds bound the memory.
+    """
+    w_ref, q_ref = reference_pairs(omega0)
+    square = state_scale(omega0) ** 2
+    speeds = q.shape[0]
+    left_q = np.concatenate([q_ref[None], q[:-1]])
+    left_w = [np.concatenate([w_ref[None], w[:-1]]) for w in values]
+    scaled_sq, plain_sq = (np.einsum("i,sik->sk", square, np.abs(q) ** 2),
+                           np.sum(np.abs(q) ** 2, axis=1))
+    ref_sq = (square @ np.abs(q_ref) ** 2, np.sum(np.abs(q_ref) ** 2, axis=0))
+    left_sq = (np.concatenate([ref_sq[0][None], scaled_sq[:-1]]),
+               np.concatenate([ref_sq[1][None], plain_sq[:-1]]))
+    if not np.iscomplexobj(q) and not any(np.any(w.imag) for w in values):
+        values, left_w = [w.real for w in values], [w.real for w in left_w]
+    out = [np.empty((speeds, q_ref.shape[1], q.shape[2])) for _ in values]
+    for start in range(0, speeds, chunk):
+        cut = slice(start, min(start + chunk, speeds))
+        weighted, plain = _overlaps(left_q[cut], q[cut], square)
+        for mac, w, lw in zip(out, values, left_w, strict=True):
+            norm_right = scaled_sq[cut] + np.abs(w[cut]) ** 2 * plain_sq[cut]
+            norm_left = left_sq[0][cut] + np.abs(lw[cut]) ** 2 * left_sq[1][cut]
+            product = np.conj(lw[cut])[:, :, None] * w[cut][:, None, :]
+            product *= plain
+            product += weighted
+            power = np.square(product) if product.dtype.kind == "f" else np.abs(product) ** 2
+            power /= norm_left[:, :, None]
+            power /= norm_right[:, None, :]
+            mac[cut] = power
+    return out
+
+
+def dominant_assignment(mac: np.ndarray, margin: float = 1e-9) -> np.ndarray:
+    """Per speed, the row-wise maximum of ``mac`` (speed, row, column) where it alone solves
+    the assignment problem, else −1 (speed, row).
+
+    If the row maxima lie in distinct columns, each beating the row's second value by more
+    than ``margin``, that permutation is the unique maximiser of the total MAC (every other
+    assignment misses some row's maximum), so it is what linear_sum_assignment returns.
+    Whether this holds does not depend on the order of the rows.
+    """
+    best = np.argmax(mac, axis=2)
+    if mac.shape[1] != mac.shape[2]:
+        return np.full_like(best, -1)
+    top = np.take_along_axis(mac, best[..., None], axis=2)
+    alone = np.all(np.count_nonzero(mac >= top - margin, axis=2) == 1, axis=1)
+    distinct = np.all(np.sort(best, axis=1) == np.arange(mac.shape[2]), axis=1)
+    return np.where((alone & distinct)[:, None], best, -1)
+
+
+def assign_branches(mac: np.ndarray) -> np.ndarray:
+    """Branch order (speed, branch) from the MAC of every speed with the speed before
+    (:func:`step_assurance`: rows in the previous speed's eigenvector order, the first speed's
+    rows the reference): at each speed the assignment maximising the total MAC, with the
+    previous speed's branches as rows. linear_sum_assignment runs only where the row maxima
+    are not the unique optimum (:func:`dominant_assignment`)."""
+    dominant = dominant_assignment(mac)
+    order = np.empty(mac.shape[::2], dtype=int)
+    rows = np.arange(mac.shape[1])
+    for s in range(mac.shape[0]):
+        if dominant[s, 0] >= 0:
+            order[s] = dominant[s][rows]
+        else:
+            import scipy.optimize  # deferred: costs ~0.5 s of import in every mobility job
+
+            _, order[s] = scipy.optimize.linear_sum_assignment(-mac[s][rows])
+        rows = order[s]
+    return order
+
+
 def track_branches(vectors: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """Order of eigenpairs continuing each reference vector along the stacked speeds.
 
     At every speed the eigenvectors are matched to those of the previous speed (the first to
     ``reference``) by the assignment maximising the total modal assurance criterion, so branches
-    follow eigenvector continuity, not sort order. Returns indices (speed, branch).
+    follow eigenvector continuity, not sort order. The columns of ``vectors`` (speed, state,
+    eigenpair) and ``reference`` have unit norm (:func:`reference_states`). Returns indices
+    (speed, branch); :func:`modal_step_assurance` gives the MAC of this tracking from modal
+    eigenpairs.
     """
-    import scipy.optimize  # deferred: costs ~0.5 s of import in every mobility job
-
-    order = np.empty(vectors.shape[:2], dtype=int)
-    previous = reference
-    for s, v in enumerate(vectors):
-        _, cols = scipy.optimize.linear_sum_assignment(-modal_assurance(previous, v))
-        order[s] = cols
-        previous = v[:, cols]
-    return order
+    return assign_branches(step_assurance(vectors, reference))
 
 
 def _tracking_grid(omega: np.ndarray, max_step: float) -> tuple[np.ndarray, np.ndarray]:
@@ -459,12 +586,12 @@ def harmonic_branches(modes: xr.Dataset, n_abs: int, omega, frame, effects,
     system = active_system(modes, n_abs, "lagrangian", effects)
     grid, index = _tracking_grid(omega, max_step)
     lag_values, q_all = lagrangian_modal_eigen(system, grid)
-    reference = reference_states(system.omega0)
     size = len(system.omega0)
+    by_frame = [frame_frequencies(lag_values, n_abs, grid, name) for name in frames]
+    macs = modal_step_assurance(by_frame, q_all, system.omega0)
     result = {}
-    for name in frames:
-        values, vectors = frame_states(lag_values, q_all, system.omega0, n_abs, grid, name)
-        order = track_branches(vectors, reference)[index]
+    for name, values, step_mac in zip(frames, by_frame, macs, strict=True):
+        order = assign_branches(step_mac)[index]
         picked = np.take_along_axis(values[index], order, axis=1)               # (speed, 2m)
         q = np.take_along_axis(q_all[index], order[:, None, :], axis=2)         # (s, m, 2m)
         mac = np.abs(q) ** 2 / np.sum(np.abs(q) ** 2, axis=1, keepdims=True)
@@ -620,8 +747,9 @@ def critical_speeds(modes: xr.Dataset, effects: Iterable[str] = ("gyroscopic", "
         size = len(system.omega0)
         lagrangian = active_system(modes, n, "lagrangian", effects)
         values, q_all = lagrangian_modal_eigen(lagrangian, grid)
-        values, vectors = frame_states(values, q_all, system.omega0, n, grid, "eulerian")
-        order = track_branches(vectors, reference_states(system.omega0))[:, :size]
+        values = frame_frequencies(values, n, grid, "eulerian")
+        step_mac, = modal_step_assurance([values], q_all, system.omega0)
+        order = assign_branches(step_mac)[:, :size]
         freq = np.take_along_axis(values, order, axis=1).real                 # (grid, mode)
         for k in range(size):
             if system.omega0[k] < 2 * np.pi * rigid_below_hz:
