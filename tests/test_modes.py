@@ -151,3 +151,34 @@ def test_parallel_workers_give_the_serial_basis(setup):
                                        atol=1e-12 * np.abs(md[var].values).max())
         else:
             np.testing.assert_array_equal(parallel[var].values, md[var].values)
+
+
+def _random_pattern(rng, size, density):
+    import scipy.sparse as sp
+
+    return sp.random(size, size, density=density, random_state=rng, format="csr")
+
+
+def test_hermitian_projection_equals_the_complex_product():
+    """φ_n^H A φ_n from the split by u_θ dofs equals (S φ̃)^H A (S φ̃) with S = diag(1, i, 1)
+    written out in complex arithmetic, for real and complex A, a second matrix on a cached
+    pattern, and a pattern with the same number of nonzeros elsewhere (no stale split)."""
+    import scipy.sparse as sp
+
+    rng = np.random.default_rng(4)
+    size, count = 90, 7
+    phi = rng.standard_normal((size, count))
+    s = np.ones(size, complex)
+    s[1::3] = 1j
+    physical = s[:, None] * phi
+    first = _random_pattern(rng, size, 0.2)
+    shifted = sp.csr_matrix((first.data, (first.indices + 1) % size, first.indptr),
+                            shape=first.shape)              # same nnz, other columns
+    cases = [first, sp.csr_matrix((rng.standard_normal(first.nnz), first.indices,
+                                   first.indptr), shape=first.shape),
+             first + 1j * _random_pattern(rng, size, 0.1), shifted]
+    for A in cases:
+        expected = physical.conj().T @ (A @ physical)
+        got = modes.hermitian_projection(A, phi)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
+    assert len(modes._SPLITS) >= 3

@@ -5,8 +5,13 @@
 - natural frequencies from one Lagrangian eigensolve per |n| (Eulerian by ω_E = ω_L − nΩ)
   equal those tracked with each frame's own general eigenproblem;
 - the direct critical speeds (ω = 0 eigenproblem in Ω²) equal the bracket + Brent search on
-  the tracked Eulerian branches that they replace.
-References are implemented here with numpy's general eigensolver and scipy's brentq.
+  the tracked Eulerian branches that they replace;
+- ``nongyroscopic_state_eigen`` (m×m ``eigh`` of K_d) has the roots of the state matrix, small
+  roots to full relative accuracy (extended-precision Jacobi reference);
+- the modal-form MAC equals the MAC of the explicit states, and the row-maximum assignment
+  equals linear_sum_assignment at every step.
+References are implemented here with numpy's general eigensolver and scipy's brentq and
+linear_sum_assignment.
 """
 
 import numpy as np
@@ -280,13 +285,14 @@ def test_modal_step_assurance_equals_the_mac_of_explicit_states(effects):
         system = rot.modal_system(modes, n, "lagrangian", effects)
         values, q = rot.lagrangian_modal_eigen(system, grid)
         frames = [rot.frame_frequencies(values, n, grid, f) for f in rot.FRAMES]
-        got = rot.modal_step_assurance(frames, q, system.omega0, chunk=5)
-        for w, mac in zip(frames, got, strict=True):
-            states = _explicit_states(w, q, system.omega0)
-            previous = [rot.reference_states(system.omega0)] + list(states[:-1])
-            expected = np.stack([rot.modal_assurance(p, v) for p, v in zip(previous, states,
-                                                                            strict=True)])
-            np.testing.assert_allclose(mac, expected, rtol=0, atol=1e-12)
+        for chunk in (1, 5):
+            got = rot.modal_step_assurance(frames, q, system.omega0, chunk=chunk)
+            for w, mac in zip(frames, got, strict=True):
+                states = _explicit_states(w, q, system.omega0)
+                previous = [rot.reference_states(system.omega0)] + list(states[:-1])
+                expected = np.stack([rot.modal_assurance(p, v)
+                                     for p, v in zip(previous, states, strict=True)])
+                np.testing.assert_allclose(mac, expected, rtol=0, atol=1e-12)
 
 
 def _lsa_order(mac):

@@ -99,21 +99,66 @@ def solve_harmonic(mats, n: int, k: int, wheel: str = "?"):
     return frequencies_hz(vals), T @ vecs
 
 
+class CouplingSplit:
+    """A sparsity pattern split by the u_θ dofs (every third dof from 1): the entries coupling
+    two u_θ dofs or two others (``same``) and those coupling a u_θ dof with another (cross,
+    signed + in u_θ columns, − in u_θ rows). The two blocks partition the nonzeros."""
+
+    def __init__(self, A: sp.csr_matrix):
+        self.indptr, self.indices = A.indptr, A.indices
+        rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+        theta_column = A.indices % 3 == 1
+        self.same = np.flatnonzero((rows % 3 == 1) == theta_column)
+        self.cross = np.flatnonzero((rows % 3 == 1) != theta_column)
+        self.sign = np.where(theta_column[self.cross], 1.0, -1.0)
+        self.shape = A.shape
+        self.patterns = [(np.concatenate([[0], np.cumsum(np.bincount(rows[k],
+                                                                     minlength=A.shape[0]))]),
+                          A.indices[k]) for k in (self.same, self.cross)]
+
+    def matches(self, A: sp.csr_matrix) -> bool:
+        return (A.shape == self.shape and A.nnz == self.indices.size
+                and np.array_equal(A.indptr, self.indptr)
+                and np.array_equal(A.indices, self.indices))
+
+    def blocks(self, data: np.ndarray) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+        """(A_same, A_cross) of the matrix with values ``data`` on this pattern."""
+        return tuple(sp.csr_matrix((values, indices, indptr), shape=self.shape)
+                     for values, (indptr, indices) in zip(
+                         (data[self.same], data[self.cross] * self.sign), self.patterns,
+                         strict=True))
+
+
+#: Splits of the patterns seen in this process (the stored matrices share one, K_g(n) one
+#: for every n ≥ 1), newest first; building one costs about three products with the modes.
+_SPLITS: list[CouplingSplit] = []
+
+
+def coupling_split(A: sp.csr_matrix) -> CouplingSplit:
+    """The :class:`CouplingSplit` of A's pattern (cached: a few patterns per process)."""
+    for split in _SPLITS:
+        if split.matches(A):
+            return split
+    _SPLITS.insert(0, CouplingSplit(A))
+    del _SPLITS[4:]
+    return _SPLITS[0]
+
+
 def hermitian_projection(A, phi: np.ndarray) -> np.ndarray:
     """φ_n^H A φ_n (mode, mode2) of the physical shapes φ_n = S φ̃, S = diag(1, i, 1) per node.
 
     Real arithmetic: with φ̃ = a + t (t the u_θ rows, a the others), S φ̃ = a + i t and, for
-    A = A_re + i A_im, φ^H A φ = (a − i t)ᵀ A (a + i t), built from A a and A t.
+    A = A_re + i A_im, φ^H A φ = (a − i t)ᵀ A (a + i t) = (aᵀAa + tᵀAt) + i (aᵀAt − tᵀAa)
+    = φ̃ᵀ A_same φ̃ + i φ̃ᵀ A_cross φ̃ per real part (:class:`CouplingSplit`): one pass over
+    the nonzeros of A where A a and A t take two.
     """
-    theta = np.zeros(phi.shape[0], dtype=bool)
-    theta[1::3] = True
-    a = np.where(theta[:, None], 0.0, phi)
-    t = np.where(theta[:, None], phi, 0.0)
-    parts = [A] if not np.iscomplexobj(A.data) else [A.real, A.imag]
+    A = sp.csr_matrix(A)
+    split = coupling_split(A)
+    parts = [A.data] if not np.iscomplexobj(A.data) else [A.data.real, A.data.imag]
     out = []
-    for part in parts:
-        Aa, At = part @ a, part @ t
-        out.append((a.T @ Aa + t.T @ At) + 1j * (a.T @ At - t.T @ Aa))
+    for data in parts:
+        same, cross = split.blocks(data)
+        out.append(phi.T @ (same @ phi) + 1j * (phi.T @ (cross @ phi)))
     return out[0] if len(out) == 1 else out[0] + 1j * out[1]
 
 
