@@ -21,7 +21,10 @@ the undamped problem is the ordinary eigenproblem ω x = A x with
 
 which is eq. (26) multiplied by the inverse of its (non-singular) leading matrix. The scaling
 keeps every entry of order ω, so frequencies are accurate to machine precision relative to the
-largest one. All speeds of one harmonic are solved in one stacked ``numpy.linalg.eig`` call.
+largest one. All speeds of one harmonic are solved in one stacked call: a real symmetric
+``eigh`` where the undamped Lagrangian problem allows it (without gyroscopic coupling the
+m×m K_d, :func:`nongyroscopic_state_eigen`; with it and K_d positive definite a 2m
+symmetric form, :func:`symmetric_state_eigen`), else the general ``numpy.linalg.eig``.
 """
 
 from __future__ import annotations
