@@ -196,11 +196,13 @@ def test_merged_rigid_bore_changes_sigma_by_less_than_half_a_percent(mesh):
     np.testing.assert_allclose(results[0], results[1], rtol=5e-3)
 
 
-def test_contracted_operators_equal_element_local_ones(mesh, monkeypatch):
-    """The fast path (H assembled to nodes, G applied to q, special pairs replacing their
-    regular-rule share) equals the element-local operators; small row chunks make the chunks'
-    φ point counts differ (a special-pair correction computed with another φ count is off by
-    ~1e-8 there)."""
+@pytest.mark.parametrize("parts", [(1, 1j), (0, 1j), (1, 0)])
+def test_contracted_operators_equal_element_local_ones(mesh, monkeypatch, parts):
+    """The fast path (H assembled to nodes, G applied to q by real products of the kernel
+    planes with the real and imaginary parts of q, special pairs replacing their regular-rule
+    share) equals the element-local operators, for complex, purely imaginary (the wheel's
+    q = −ikρ0c0ψ) and real q; small row chunks make the chunks' φ point counts differ (a
+    special-pair correction computed with another φ count is off by ~1e-8 there)."""
     monkeypatch.setattr(rad.solver, "_ROW_CHUNK", 300_000)
     f = 3000.0
     b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))
@@ -208,10 +210,38 @@ def test_contracted_operators_equal_element_local_ones(mesh, monkeypatch):
     rng = np.random.default_rng(0)
     orders = np.array([0, 3, 10])
     shape = (3, 3 * b.n_elements, 2)
-    q = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    q = parts[0] * rng.standard_normal(shape) + parts[1] * rng.standard_normal(shape)
     A_fast, Gq = problem.system(f, 10, contract=(orders, q))
     A, B, _ = problem.system(f, 10)
     np.testing.assert_allclose(A_fast, A, rtol=0, atol=1e-12 * np.abs(A).max())
     for i, n in enumerate(orders):
         ref = -(B[n] @ q[i])
         np.testing.assert_allclose(Gq[i], ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("f", [3000.0, 2695.0])
+def test_least_squares_by_lu_and_chief_correction_equals_lstsq(mesh, monkeypatch, f):
+    """The least squares of the collocation and CHIEF rows by the LU factors of the square
+    block and a c × c correction (solver.least_squares) equals LAPACK's least squares
+    (``np.linalg.lstsq``, SVD) of the same BEM system, n = 0, 1, 10, at 3 kHz (LU route for
+    all) and at the rim's irregular frequency 2695 Hz, where the nearly singular blocks of
+    n = 0 and 1 (condition numbers 3e4 and 2e3) take the Householder-QR route. Without the
+    correction (the square solve alone) the solution is off by more than 1e-6."""
+    b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))
+    problem = rad.RadiationProblem(b, f)
+    n = b.n_nodes
+    assert problem.chief_r.size > 0
+    rng = np.random.default_rng(1)
+    q = 1j * rng.standard_normal((11, 3 * b.n_elements, 4))
+    A, Gq = problem.system(f, 10, contract=(np.arange(11), q))
+    qr_route, calls = rad.solver._least_squares_qr, []
+    monkeypatch.setattr(rad.solver, "_least_squares_qr",
+                        lambda A, b, n: calls.append(order) or qr_route(A, b, n))
+    for order in (0, 1, 10):
+        ref = np.linalg.lstsq(A[order], -Gq[order], rcond=None)[0]
+        scale = np.abs(ref).max()
+        x = rad.solver.least_squares(A[order], -Gq[order], n)
+        np.testing.assert_allclose(x, ref, rtol=0, atol=1e-13 * scale)
+        square = np.linalg.solve(A[order][:n], -Gq[order][:n])
+        assert np.abs(square - ref).max() > 1e-6 * scale
+    assert calls == ([] if f == 3000.0 else [0, 1])

@@ -57,12 +57,19 @@ def ring_kernels(r, z, rs, zs, nrs, nzs, k: float, n_max: int, n_phi: int):
     """
     g0s, h0s = static_ring_kernels(r, z, rs, zs, nrs, nzs)
     G, H = _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s)
-    return G.T, H.T, h0s
+    return planes_to_complex(G).T, planes_to_complex(H).T, h0s
+
+
+def planes_to_complex(planes):
+    """Complex values (T, …) of real and imaginary planes (T, 2, …)."""
+    return planes[:, 0] + 1j * planes[:, 1]
 
 
 def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s, out=None):
     """:func:`ring_kernels` given the static kernels G_0^s, H_0^s (P,) (they do not depend on
-    k), returned as G, H (n_max+1, P) (written into ``out`` = (G, H) if given).
+    k), returned as real and imaginary planes G, H (n_max+1, 2, P) (written into ``out`` =
+    (G, H) if given): the callers weight them with real Gauss-point weights and real velocity
+    parts by real matrix products (half the work of complex ones).
 
     Per point pair and φ node the integrands are g = e^{−ikR}/R and h = −(1 + ikR) g D/R²
     (docs/bem.md), in this order: R² and D for a chunk of pairs as one matrix product
@@ -76,7 +83,7 @@ def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s, out=None
     cos_t = np.cos(np.outer(np.arange(n_max + 1), phi)) * w  # (N+1, Q)
     basis = np.stack([np.ones_like(phi), np.cos(phi)])  # (2, Q): R², D linear in cos φ
     P, Q = r.size, n_phi
-    G, H = out if out is not None else (np.empty((n_max + 1, P), complex) for _ in range(2))
+    G, H = out if out is not None else (np.empty((n_max + 1, 2, P)) for _ in range(2))
     step = max(1, _CHUNK // Q)
     n = min(step, P)
     coef = np.empty((2 * n, 2))
@@ -115,10 +122,10 @@ def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s, out=None
         v *= iR  # −D/R³, the static integrand of H
         sm = sums[:, :4 * m]
         np.matmul(cos_t, pl.reshape(4 * m, Q).T, out=sm)
-        np.add(sm[:, :m], g0s[s] - iR @ w, out=G[:, s].real)
-        G[:, s].imag = sm[:, m:2 * m]
-        np.add(sm[:, 2 * m:3 * m], h0s[s] - v @ w, out=H[:, s].real)
-        H[:, s].imag = sm[:, 3 * m:]
+        np.add(sm[:, :m], g0s[s] - iR @ w, out=G[:, 0, s])
+        G[:, 1, s] = sm[:, m:2 * m]
+        np.add(sm[:, 2 * m:3 * m], h0s[s] - v @ w, out=H[:, 0, s])
+        H[:, 1, s] = sm[:, 3 * m:]
     return G, H
 
 

@@ -24,6 +24,7 @@ from rollnoise.radiation.kernels import (
     _ring_kernels_nt,
     bessel_j_orders,
     phi_points,
+    planes_to_complex,
     static_ring_kernels,
 )
 
@@ -185,21 +186,22 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
         orders = np.asarray(orders)
         K, rhs = len(orders), qv.shape[-1]
         all_orders = np.array_equal(orders, np.arange(N1))
-        # G applied to q at the Gauss points: Wq[k, (e, g), r] = Σ_a wreg[e, g, a] q_k[e, a, r]
-        Wq = np.einsum("ega,kear->kegr", quad.wreg, qv.reshape(K, E, 3, rhs)).reshape(
-            K, E * g, rhs)
+        Wq = _weighted_velocity(quad.wreg, qv)
         Hloc = np.zeros((N1, M, boundary.n_nodes), complex)  # nodal H
         Gloc = np.zeros((K, M, rhs), complex)  # G applied to q
     im, ie = quad.im, quad.ie
     P = im.size
-    reg_G = np.empty((N1, P, g), complex)  # regular-rule kernels of the special pairs
-    reg_H = np.empty((N1, P, g), complex)
+    reg_G = np.empty((N1, 2, P, g))  # regular-rule kernels of the special pairs (planes)
+    reg_H = np.empty((N1, 2, P, g))
     order = np.argsort(row_r)
     rank = np.empty(M, int)
     rank[order] = np.arange(M)
     rows_per_chunk = max(1, _ROW_CHUNK // (E * g * n_phi_max))
-    # kernels of one row chunk, reused (fresh arrays would page-fault on every chunk)
-    buf_G, buf_H = (np.empty((N1, min(rows_per_chunk, M) * E * g), complex) for _ in range(2))
+    # kernels of one row chunk, reused (fresh arrays would page-fault on every chunk): G as
+    # planes (Re G; Im G) for the real products with q, H interleaved (a complex array) for
+    # the sparse product with the nodal weights
+    buf_G = np.empty((N1, 2, min(rows_per_chunk, M) * E * g))
+    buf_H = np.empty((N1, min(rows_per_chunk, M) * E * g, 2))
     for a in range(0, M, rows_per_chunk):
         s = order[a:a + rows_per_chunk]
         m = s.size
@@ -211,18 +213,19 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
             np.broadcast_to(quad.gnr, shape).ravel(), np.broadcast_to(quad.gnz, shape).ravel(),
             k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max),
             quad.g0[s].ravel(), quad.h0[s].ravel(),
-            out=(buf_G[:, :m * E * g], buf_H[:, :m * E * g]))
-        G, H = G.reshape(N1, m, E, g), H.reshape(N1, m, E, g)
+            out=(buf_G[:, :, :m * E * g], buf_H[:, :m * E * g].transpose(0, 2, 1)))
+        G, H = G.reshape(N1, 2, m, E, g), H.reshape(N1, 2, m, E, g)
         here = np.flatnonzero((rank[im] >= a) & (rank[im] < a + m))
-        reg_G[:, here] = G[:, rank[im[here]] - a, ie[here]]
-        reg_H[:, here] = H[:, rank[im[here]] - a, ie[here]]
+        reg_G[:, :, here] = G[:, :, rank[im[here]] - a, ie[here]]
+        reg_H[:, :, here] = H[:, :, rank[im[here]] - a, ie[here]]
         if contract is None:
-            Hloc[:, s] = np.einsum("nmeg,ega->nmea", H, quad.wreg)
-            Gloc[:, s] = np.einsum("nmeg,ega->nmea", G, quad.wreg)
+            Hloc[:, s] = np.einsum("nmeg,ega->nmea", planes_to_complex(H), quad.wreg)
+            Gloc[:, s] = np.einsum("nmeg,ega->nmea", planes_to_complex(G), quad.wreg)
         else:
-            Hloc[:, s] = (H.reshape(N1 * m, E * g) @ quad.nodal_weights).reshape(N1, m, -1)
-            Gk = G.reshape(N1, m, E * g)
-            Gloc[:, s] = np.matmul(Gk if all_orders else Gk[orders], Wq)
+            Hc = buf_H[:, :m * E * g].view(complex).reshape(N1 * m, E * g)
+            Hloc[:, s] = (Hc @ quad.nodal_weights).reshape(N1, m, -1)
+            Gk = G.reshape(N1, 2 * m, E * g)  # rows of Re G, then of Im G
+            Gloc[:, s] = _apply_planes(Gk if all_orders else Gk[orders], Wq, rhs)
 
     if P:  # special pairs: singular (row node on the element) and near-singular
         q = quad.sr.shape[1]
@@ -230,8 +233,8 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
             np.repeat(row_r[im], q), np.repeat(row_z[im], q), quad.sr.ravel(), quad.sz.ravel(),
             quad.snr.ravel(), quad.snz.ravel(), k, n_max, n_phi_max, quad.g0_sp.ravel(),
             quad.h0_sp.ravel())
-        H_sp = _weight_points(H.reshape(N1, P, q), quad.wsp)
-        G_sp = _weight_points(G.reshape(N1, P, q), quad.wsp)
+        H_sp = _weight_points(H.reshape(N1, 2, P, q), quad.wsp)
+        G_sp = _weight_points(G.reshape(N1, 2, P, q), quad.wsp)
         if contract is None:
             Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
         else:  # replace the regular-rule contribution of these pairs
@@ -379,14 +382,40 @@ def far_field(boundary: Boundary, k: float, n_values, p, q, *, n_gauss: int = 4,
     return F, wt
 
 
-def _weight_points(values, weights):
-    """Σ_g values[t, e, g] weights[e, g, a] → (t, e, a) for complex values and real weights,
-    in real arithmetic as one batched matrix product over e (``einsum`` would promote the
-    weights to complex and loop without BLAS)."""
-    T, E, g = values.shape
-    v = values.view(float).reshape(T, E, g, 2).transpose(1, 0, 3, 2).reshape(E, 2 * T, g)
-    out = np.matmul(v, weights).reshape(E, T, 2, -1).transpose(1, 0, 3, 2)
-    return np.ascontiguousarray(out).view(complex)[..., 0]
+def _weight_points(planes, weights):
+    """Σ_g values[t, e, g] weights[e, g, a] → complex (t, e, a) for the real and imaginary
+    planes (t, 2, e, g) of the values and real weights, as one batched real matrix product
+    over e (``einsum`` would promote the weights to complex and loop without BLAS)."""
+    T, _, E, g = planes.shape
+    out = np.matmul(planes.transpose(2, 0, 1, 3).reshape(E, 2 * T, g), weights)
+    return planes_to_complex(out.reshape(E, T, 2, -1).transpose(1, 2, 0, 3))
+
+
+def _weighted_velocity(wreg, qv):
+    """q at the Gauss points with the regular weights, Wq[k, (e, g), r] = Σ_a wreg[e, g, a]
+    q_k[e, a, r], as its real and imaginary parts (None where a part is zero: the wheel's
+    q = −ikρ0c0 ψ with real ψ is purely imaginary)."""
+    K, E3, rhs = qv.shape
+    return tuple(
+        np.einsum("ega,kear->kegr", wreg, part.reshape(K, E3 // 3, 3, rhs)).reshape(K, -1, rhs)
+        if np.any(part) else None for part in (qv.real, qv.imag))
+
+
+def _apply_planes(Gk, Wq, rhs):
+    """Complex G·q (K, m, rhs) from the planes Gk (K, 2m, points) = (Re G; Im G) and the parts
+    (Re, Im) of Wq (K, points, rhs) of :func:`_weighted_velocity`, by real matrix products:
+    Re = Re G Re W − Im G Im W, Im = Im G Re W + Re G Im W."""
+    m = Gk.shape[1] // 2
+    out = np.zeros((Gk.shape[0], m, rhs), complex)
+    if Wq[0] is not None:
+        prod = np.matmul(Gk, Wq[0])
+        out.real += prod[:, :m]
+        out.imag += prod[:, m:]
+    if Wq[1] is not None:
+        prod = np.matmul(Gk, Wq[1])
+        out.real -= prod[:, m:]
+        out.imag += prod[:, :m]
+    return out
 
 
 # ----------------------------------------------------------------------------- solver
@@ -496,17 +525,52 @@ class RadiationProblem:
         A, Gq = self.system(frequency, int(orders.max()), contract=(orders, q))
         p = np.empty((n_values.size, self.boundary.n_nodes, q.shape[-1]), complex)
         n = self.boundary.n_nodes
-        for i, order in enumerate(orders):  # one QR per harmonic, all right-hand sides at once
-            # least squares by the Householder QR of [A | −Gq]: its top rows hold R and Qᴴ(−Gq),
-            # so Q is never formed (half the work of QR + Qᴴb)
-            aug = np.empty((A.shape[1], n + q.shape[-1]), complex, order="F")
-            aug[:, :n], aug[:, n:] = A[order], -Gq[i]
-            (Rm,) = scipy.linalg.qr(aug, mode="r", overwrite_a=True, check_finite=False)
-            p[i] = scipy.linalg.solve_triangular(Rm[:n, :n], Rm[:n, n:], check_finite=False)
+        for i, order in enumerate(orders):  # one factorisation per harmonic, all rhs at once
+            p[i] = least_squares(A[order], -Gq[i], n)
         F, wt = far_field(self.boundary, k, n_values, p, q)
         scale = np.pi / (self.rho0 * self.c0)
         R = scale * np.einsum("t,nti,ntj->nij", wt, F.conj(), F)
         return RadiationResult(p, F, wt, R, np.real(np.einsum("nii->ni", R)))
+
+
+_RCOND_MIN = 1e-4  # below it (near an irregular frequency) the LU route gives way to QR
+
+
+def least_squares(A, b, n: int) -> np.ndarray:
+    """Least-squares solution x of the collocation rows A₁ (n, n) and CHIEF rows A₂ (c, n),
+    A = [A₁; A₂], against b (n + c, rhs), by the LU factors of the square block A₁.
+
+    With C = A₂A₁⁻¹ and y = A₁x the problem is min ‖y − b₁‖² + ‖Cy − b₂‖², solved by
+    y = b₁ + Cᴴ(I + CCᴴ)⁻¹(b₂ − Cb₁) (docs/bem.md, CHIEF): x = x₀ + A₁⁻¹W z with
+    x₀ = A₁⁻¹b₁, W = A₁⁻ᴴA₂ᴴ (= Cᴴ) and (I + WᴴW) z = b₂ − A₂x₀, a c × c positive definite
+    system. The LU factors cost half the Householder QR of [A | b]; where A₁ is close to
+    singular (estimated reciprocal condition below ``_RCOND_MIN``: near an irregular
+    frequency, where the CHIEF rows carry the solution) the QR route is taken instead
+    (:func:`_least_squares_qr`).
+    """
+    A1, A2 = A[:n], A[n:]
+    lu = scipy.linalg.lu_factor(A1, check_finite=False)
+    norm = np.abs(A1).sum(axis=0).max()
+    rcond, _ = scipy.linalg.lapack.zgecon(lu[0], norm, norm="1")
+    if rcond < _RCOND_MIN:
+        return _least_squares_qr(A, b, n)
+    if A2.shape[0] == 0:
+        return scipy.linalg.lu_solve(lu, b, check_finite=False)
+    W = scipy.linalg.lu_solve(lu, A2.conj().T, trans=2, check_finite=False)
+    x0, V = np.hsplit(scipy.linalg.lu_solve(lu, np.hstack([b[:n], W]), check_finite=False),
+                      [b.shape[1]])  # x₀ and A₁⁻¹W in one pass over the factors
+    S = np.eye(A2.shape[0]) + W.conj().T @ W
+    z = scipy.linalg.solve(S, b[n:] - A2 @ x0, assume_a="pos", check_finite=False)
+    return x0 + V @ z
+
+
+def _least_squares_qr(A, b, n: int) -> np.ndarray:
+    """:func:`least_squares` by the Householder QR of [A | b]: its top rows hold R and Qᴴb, so
+    Q is never formed (half the work of QR + Qᴴb)."""
+    aug = np.empty((A.shape[0], n + b.shape[-1]), complex, order="F")
+    aug[:, :n], aug[:, n:] = A, b
+    (Rm,) = scipy.linalg.qr(aug, mode="r", overwrite_a=True, check_finite=False)
+    return scipy.linalg.solve_triangular(Rm[:n, :n], Rm[:n, n:], check_finite=False)
 
 
 def surface_mean_square(boundary: Boundary, velocity) -> np.ndarray:
