@@ -162,25 +162,25 @@ def _track_velocities(responses: Sequence[xr.Dataset], swl: xr.Dataset, wheel: s
         raise ValueError(f"total_swl: {wheel}: no response dataset for speeds {missing} km/h "
                          "of its swl.nc")
     models = swl["model"].values
-    rails, sleepers = [], []
+    names = ("rail_integrated_mean_square_velocity", "sleeper_summed_mean_square_velocity")
     for v in speeds:
         resp = by_speed[v]
-        for name in ("rail_integrated_mean_square_velocity",
-                     "sleeper_summed_mean_square_velocity"):
+        for name in names:
             if name not in resp:
                 raise ValueError(f"total_swl: {wheel} response at {v:g} km/h has no {name}; "
                                  "rerun the response stage")
         if not np.array_equal(resp["band"].values, swl["band"].values):
             raise ValueError(f"total_swl: {wheel} response at {v:g} km/h has other bands than "
                              "its swl.nc; rerun the sound-power stage")
-        rails.append(resp["rail_integrated_mean_square_velocity"].sel(
-            model=models, direction=list(DIRECTIONS)).drop_vars(
-            [c for c in ("band_centre", "band_lower", "band_upper") if c in resp.coords]))
-        sleepers.append(resp["sleeper_summed_mean_square_velocity"].sel(model=models).drop_vars(
-            [c for c in ("band_centre", "band_lower", "band_upper") if c in resp.coords]))
-    axis = xr.DataArray(speeds, dims="speed_kmh", name="speed_kmh")
-    return (xr.concat(rails, dim=axis).transpose("model", "speed_kmh", "band", "direction"),
-            xr.concat(sleepers, dim=axis).transpose("model", "speed_kmh", "band"))
+    # every speed's arrays stacked at once (a selection per speed costs more than the sums)
+    rail = np.stack([by_speed[v][names[0]].sel(model=models, direction=list(DIRECTIONS))
+                     .transpose("model", "band", "direction").values for v in speeds], axis=1)
+    sleeper = np.stack([by_speed[v][names[1]].sel(model=models).transpose("model", "band").values
+                        for v in speeds], axis=1)
+    coords = {"model": models, "speed_kmh": speeds, "band": swl["band"].values}
+    return (xr.DataArray(rail, dims=("model", "speed_kmh", "band", "direction"),
+                         coords={**coords, "direction": list(DIRECTIONS)}),
+            xr.DataArray(sleeper, dims=("model", "speed_kmh", "band"), coords=coords))
 
 
 def wheel_total(swl: xr.Dataset, responses: Sequence[xr.Dataset], rail_sigma: xr.DataArray,
