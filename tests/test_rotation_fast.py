@@ -99,13 +99,32 @@ def test_symmetric_state_eigen_declines_where_not_applicable():
                                atol=1e-12 * np.abs(ref).max())
 
 
+def _reference_states(omega0):
+    """Unit scaled states (S q, ω q) of the non-rotating modes (rot.reference_pairs)."""
+    w, q = rot.reference_pairs(omega0)
+    ref = np.vstack([rot.state_scale(omega0)[:, None] * q, w[None, :] * q]).astype(complex)
+    return ref / np.linalg.norm(ref, axis=0)
+
+
+def _track_branches(vectors, reference):
+    """Reference tracking of state vectors (speed, state, eigenpair): at every speed
+    linear_sum_assignment on the MAC with the previous speed's tracked vectors."""
+    from scipy.optimize import linear_sum_assignment
+
+    order = np.empty(vectors.shape[:2], dtype=int)
+    previous = reference
+    for s, v in enumerate(vectors):
+        _, order[s] = linear_sum_assignment(-rot.modal_assurance(previous, v))
+        previous = v[:, order[s]]
+    return order
+
+
 def _reference_branches(modes, n_abs, omega, frame, effects, max_step=2 * np.pi):
     """Reference algorithm: general eig of each frame's own state matrix."""
     system = rot.modal_system(modes, n_abs, frame, effects)
     grid, index = rot._tracking_grid(omega, max_step)
     values, vectors = np.linalg.eig(rot.state_matrix(system, grid))
-    order = rot.track_branches(vectors.astype(complex),
-                               rot.reference_states(system.omega0))[index]
+    order = _track_branches(vectors.astype(complex), _reference_states(system.omega0))[index]
     picked = np.take_along_axis(values.astype(complex)[index], order, axis=1)
     size = len(system.omega0)
     out = {n_abs: picked[:, :size].T}
@@ -142,7 +161,7 @@ def _reference_critical_speeds(modes, effects, max_speed_kmh, step_kmh, rigid_be
         size = len(system.omega0)
         values, vectors = np.linalg.eig(rot.state_matrix(system, grid))
         values, vectors = values.astype(complex), vectors.astype(complex)
-        order = rot.track_branches(vectors, rot.reference_states(system.omega0))[:, :size]
+        order = _track_branches(vectors, _reference_states(system.omega0))[:, :size]
         freq = np.take_along_axis(values, order, axis=1).real
         result = np.full(size, np.nan)
         for k in range(size):
@@ -289,7 +308,7 @@ def test_modal_step_assurance_equals_the_mac_of_explicit_states(effects):
             got = rot.modal_step_assurance(frames, q, system.omega0, chunk=chunk)
             for w, mac in zip(frames, got, strict=True):
                 states = _explicit_states(w, q, system.omega0)
-                previous = [rot.reference_states(system.omega0)] + list(states[:-1])
+                previous = [_reference_states(system.omega0)] + list(states[:-1])
                 expected = np.stack([rot.modal_assurance(p, v)
                                      for p, v in zip(previous, states, strict=True)])
                 np.testing.assert_allclose(mac, expected, rtol=0, atol=1e-12)

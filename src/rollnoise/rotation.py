@@ -419,33 +419,12 @@ def reference_pairs(omega0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([w, -w]), np.hstack([eye, eye])
 
 
-def reference_states(omega0: np.ndarray) -> np.ndarray:
-    """Unit scaled states (S q, ω q) of :func:`reference_pairs`, columns (2m, 2m)."""
-    w, q = reference_pairs(omega0)
-    ref = np.vstack([state_scale(omega0)[:, None] * q, w[None, :] * q]).astype(complex)
-    return ref / np.linalg.norm(ref, axis=0)
-
-
 def modal_assurance(reference: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     """MAC_jk = |r_j^H v_k|² / (|r_j|² |v_k|²) between columns of two vector sets."""
     num = np.abs(reference.conj().T @ vectors) ** 2
     den = (np.linalg.norm(reference, axis=0)[:, None] ** 2
            * np.linalg.norm(vectors, axis=0)[None, :] ** 2)
     return num / den
-
-
-def step_assurance(vectors: np.ndarray, reference: np.ndarray,
-                   chunk: int = 64) -> np.ndarray:
-    """MAC of each speed's eigenvectors with those of the speed before (the first speed with
-    ``reference``): (speed, previous vector, vector), for unit columns, where MAC_jk of
-    :func:`modal_assurance` is |r_j^H v_k|². Stacked products in chunks of speeds."""
-    out = np.empty((vectors.shape[0], reference.shape[1], vectors.shape[2]))
-    out[0] = np.abs(reference.conj().T @ vectors[0]) ** 2
-    for start in range(1, vectors.shape[0], chunk):
-        stop = min(start + chunk, vectors.shape[0])
-        left = np.conj(np.swapaxes(vectors[start - 1:stop - 1], 1, 2))
-        out[start:stop] = np.abs(left @ vectors[start:stop]) ** 2
-    return out
 
 
 def _overlaps(left: np.ndarray, right: np.ndarray, weight: np.ndarray) -> tuple[np.ndarray,
@@ -464,9 +443,11 @@ def _overlaps(left: np.ndarray, right: np.ndarray, weight: np.ndarray) -> tuple[
 
 def modal_step_assurance(values: Sequence[np.ndarray], q: np.ndarray, omega0: np.ndarray,
                          chunk: int = 32) -> list[np.ndarray]:
-    """:func:`step_assurance` of the unit states x = (S q, ω q)/‖·‖ of eigenpairs (ω, q),
-    from :func:`reference_pairs` on, for several frequency sets ``values`` (speed, 2m) that
-    share the eigenvectors q (speed, m, 2m) (the frames, :func:`frame_frequencies`).
+    """MAC of each speed's unit states x = (S q, ω q)/‖·‖ of eigenpairs (ω, q) with those of
+    the speed before (the first speed with :func:`reference_pairs`), (speed, previous, state),
+    where MAC_jk of :func:`modal_assurance` is |x_j^H x_k|², for several frequency sets
+    ``values`` (speed, 2m) that share the eigenvectors q (speed, m, 2m) (the frames,
+    :func:`frame_frequencies`).
 
     x_jᴴ x_k = (q_jᴴ S² q_k + conj(ω_j) ω_k q_jᴴ q_k) / (‖x_j‖ ‖x_k‖) with
     ‖x‖² = ‖S q‖² + |ω|² ‖q‖²: the two m-row products serve every frame, where the states
@@ -521,9 +502,10 @@ def dominant_assignment(mac: np.ndarray, margin: float = 1e-9) -> np.ndarray:
 
 def assign_branches(mac: np.ndarray) -> np.ndarray:
     """Branch order (speed, branch) from the MAC of every speed with the speed before
-    (:func:`step_assurance`: rows in the previous speed's eigenvector order, the first speed's
-    rows the reference): at each speed the assignment maximising the total MAC, with the
-    previous speed's branches as rows. linear_sum_assignment runs only where the row maxima
+    (:func:`modal_step_assurance`: rows in the previous speed's eigenvector order, the first
+    speed's rows the reference): at each speed the assignment maximising the total MAC, with
+    the previous speed's branches as rows, so branches follow eigenvector continuity, not sort
+    order. linear_sum_assignment runs only where the row maxima
     are not the unique optimum (:func:`dominant_assignment`)."""
     dominant = dominant_assignment(mac)
     order = np.empty(mac.shape[::2], dtype=int)
@@ -537,19 +519,6 @@ def assign_branches(mac: np.ndarray) -> np.ndarray:
             _, order[s] = scipy.optimize.linear_sum_assignment(-mac[s][rows])
         rows = order[s]
     return order
-
-
-def track_branches(vectors: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    """Order of eigenpairs continuing each reference vector along the stacked speeds.
-
-    At every speed the eigenvectors are matched to those of the previous speed (the first to
-    ``reference``) by the assignment maximising the total modal assurance criterion, so branches
-    follow eigenvector continuity, not sort order. The columns of ``vectors`` (speed, state,
-    eigenpair) and ``reference`` have unit norm (:func:`reference_states`). Returns indices
-    (speed, branch); :func:`modal_step_assurance` gives the MAC of this tracking from modal
-    eigenpairs.
-    """
-    return assign_branches(step_assurance(vectors, reference))
 
 
 def _tracking_grid(omega: np.ndarray, max_step: float) -> tuple[np.ndarray, np.ndarray]:
@@ -571,7 +540,7 @@ def harmonic_branches(modes: xr.Dataset, n_abs: int, omega, frame, effects,
     continuing −ω0 are the complex conjugates of the −|n| waves (matrices of −n are conj of +n),
     so f_{−|n|} = −ω/2π of those. Returns {n: {omega (mode, speed), mac (mode, speed)}}; with a
     tuple of frames, {frame: that dict} (one eigensolve serves every frame, see
-    :func:`frame_states`; each frame is tracked with its own states). Only the active modes
+    :func:`frame_frequencies`; each frame is tracked with its own states). Only the active modes
     (:func:`active_modes`) are solved; padding modes keep ω = 2π f0 and MAC 0.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
