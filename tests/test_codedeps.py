@@ -21,6 +21,41 @@ def lazy():
     assert imported_modules("import numpy\n") == set()
 
 
+def test_imports_in_every_kind_of_block_are_found():
+    """Imports nested in classes, branches, loops, with, try (body, handlers, else, finally)
+    and match cases: every statement block is searched, not only the module's top level."""
+    src = """
+class A:
+    def method(self):
+        if x:
+            from rollnoise import a1
+        else:
+            from rollnoise import a2
+for i in y:
+    while z:
+        import rollnoise.a3
+    else:
+        import rollnoise.a4
+with open(p) as f:
+    from rollnoise import a5
+try:
+    from rollnoise import a6
+except ImportError:
+    from rollnoise import a7
+else:
+    from rollnoise import a8
+finally:
+    from rollnoise import a9
+match v:
+    case 1:
+        from rollnoise import a10
+async def g():
+    async with h:
+        from rollnoise import a11
+"""
+    assert imported_modules(src) == {"__init__", *(f"a{k}" for k in range(1, 12))}
+
+
 def test_closure_is_transitive_and_ignores_names(tmp_path):
     pkg = tmp_path / "rollnoise"
     pkg.mkdir()

@@ -81,8 +81,7 @@ def _study(seed=0, **scales):
 
 def _total(seed=0, rail_radiation=None, **scales):
     swl, responses = _study(seed, **scales)
-    ds = total.total_swl_dataset({"w": swl}, {"w": responses},
-                                 rail_radiation if rail_radiation is not None
+    ds = total.total_swl_dataset({"w": swl}, rail_radiation if rail_radiation is not None
                                  else _rail_radiation(), TRACK_PARAMS, RADIATION)
     return ds, swl, responses
 
@@ -148,8 +147,7 @@ def test_total_swl_wheel_source_equals_the_wheel_swl_bit_for_bit(tmp_path):
     swl, responses = _study(3)
     path = datasets.write(swl, tmp_path / "swl.nc")
     swl = datasets.read(path)
-    ds = total.total_swl_dataset({"w": swl}, {"w": responses}, _rail_radiation(),
-                                 TRACK_PARAMS, RADIATION)
+    ds = total.total_swl_dataset({"w": swl}, _rail_radiation(), TRACK_PARAMS, RADIATION)
     wheel = ds.sel(wheel="w", source="wheel")
     np.testing.assert_array_equal(
         wheel["sound_power"].transpose("model", "speed_kmh", "band").values,
@@ -212,11 +210,29 @@ def test_total_swl_rejects_a_bad_sleeper_face():
 
 
 def test_total_swl_needs_the_track_velocities():
-    swl, responses = _study()
+    """swl.nc carries the responses' track vibration; without it the total stage names the
+    variable and the stage to rerun."""
+    _, responses = _study()
     stripped = [r.drop_vars("sleeper_summed_mean_square_velocity") for r in responses]
-    with pytest.raises(ValueError, match="sleeper_summed_mean_square_velocity"):
-        total.total_swl_dataset({"w": swl}, {"w": stripped}, _rail_radiation(), TRACK_PARAMS,
-                                RADIATION)
+    swl = soundpower.swl_dataset(stripped, _wheel_radiation(), RADIATION, {}, wheel="w")
+    assert not set(soundpower.TRACK_VELOCITIES) & set(swl.data_vars)
+    with pytest.raises(ValueError, match="sleeper_summed_mean_square_velocity.*rule swl"):
+        total.total_swl_dataset({"w": swl}, _rail_radiation(), TRACK_PARAMS, RADIATION)
+
+
+def test_swl_carries_the_track_velocities_of_every_speed():
+    """swl.nc holds each response's rail and sleeper velocities unchanged, per speed (the
+    responses given out of speed order), with their units."""
+    _, responses = _study(5)
+    swl = soundpower.swl_dataset(responses[::-1], _wheel_radiation(), RADIATION, {}, wheel="w")
+    for r in responses:
+        for name in soundpower.TRACK_VELOCITIES:
+            np.testing.assert_array_equal(
+                swl[name].sel(speed_kmh=r.attrs["speed_kmh"]).transpose(*r[name].dims).values,
+                r[name].values)
+            assert swl[name].attrs["units"] == r[name].attrs["units"]
+    assert swl["rail_integrated_mean_square_velocity"].dims == ("model", "speed_kmh", "band",
+                                                                "direction")
 
 
 def test_total_swl_figures_and_report_section(tmp_path):
@@ -251,7 +267,7 @@ def test_total_swl_rotation_effect_fraction():
     np.testing.assert_allclose(frac, d.sel(source="total") / d.sel(source="wheel"))
     # with the same track vibration for both models the track adds the same power to each:
     # the total's difference is smaller than the wheel's and of the same sign
-    swl, responses = _study()
+    _, responses = _study()
     same = []
     for r in responses:
         r = r.copy(deep=True)
@@ -259,8 +275,8 @@ def test_total_swl_rotation_effect_fraction():
                      "sleeper_summed_mean_square_velocity"):
             r[name].loc[{"model": "nonrotating"}] = r[name].sel(model="eulerian")
         same.append(r)
-    ds = total.total_swl_dataset({"w": swl}, {"w": same}, _rail_radiation(), TRACK_PARAMS,
-                                 RADIATION)
+    swl = soundpower.swl_dataset(same, _wheel_radiation(), RADIATION, {}, wheel="w")
+    ds = total.total_swl_dataset({"w": swl}, _rail_radiation(), TRACK_PARAMS, RADIATION)
     d = ds["lwa_difference"].sel(wheel="w", model="nonrotating")
     frac = total.rotation_effect_fraction(ds, "nonrotating", "w")
     assert np.all((frac >= 0) & (frac <= 1)), frac.values

@@ -22,12 +22,24 @@ from pathlib import Path
 PACKAGE = "rollnoise"
 
 
+def _statement_nodes(tree: ast.AST) -> Iterator[ast.stmt]:
+    """Every statement of a module, nested ones (in functions, classes, branches, ``with`` and
+    ``try`` blocks) included: imports are statements, so expressions need no visit (the whole
+    tree has about ten times as many nodes)."""
+    todo = list(getattr(tree, "body", []))
+    while todo:
+        node = todo.pop()
+        yield node
+        for field in ("body", "orelse", "finalbody", "handlers", "cases"):
+            todo.extend(getattr(node, field, ()))
+
+
 def _statements(source: str, package: str = PACKAGE,
                 context: str = "") -> Iterator[tuple[str, tuple[str, ...]]]:
     """(module, names) of each import of a ``package`` module in ``source``: the module
     relative to the package (``""``: the package itself) and the names a from-import takes
     from it. ``context`` is the package the source belongs to, for relative imports."""
-    for node in ast.walk(ast.parse(source)):
+    for node in _statement_nodes(ast.parse(source)):
         if isinstance(node, ast.Import):
             for alias in node.names:
                 parts = alias.name.split(".")

@@ -352,11 +352,25 @@ def second_order_pairs(poles, right, left, contact):
     return poles[a], poles[b], right[a], gap[:, None] * left[a], gap[:, None] * contact[a]
 
 
+def model_rows(mob: xr.Dataset, name: str, model: str, signed) -> np.ndarray:
+    """The values of mobility variable ``name`` (model, n, …) of one model at the signed
+    harmonics ``signed``, (n, …): positional indexing (an xarray selection per variable and
+    model costs more than the kernel's bookkeeping around it)."""
+    var = mob[name]
+    if var.dims[:2] != ("model", "n"):
+        var = var.transpose("model", "n", ...)
+    i = mob.indexes["model"].get_loc(model)
+    rows = mob.indexes["n"].get_indexer(list(signed))
+    if np.any(rows < 0):
+        raise KeyError(f"mobility dataset has no harmonics {np.asarray(signed)[rows < 0]}")
+    return var.values[i, rows]
+
+
 def _active_terms(mob: xr.Dataset, model: str, signed):
     """Per signed n the poles and residues of its modes below fmax, in second-order form
     where the modes are uncoupled: poles as rows (λ, λ', α) then (module doc, GroupKernel)."""
-    def picked(name):                 # one variable's rows (the dataset's sel copies all)
-        return mob[name].sel(model=model).sel(n=signed).values
+    def picked(name):
+        return model_rows(mob, name, model, signed)
 
     count = (picked("pole_count") if "pole_count" in mob
              else np.full(len(signed), mob.sizes["pole"]))
@@ -790,8 +804,7 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
     for group in _model_groups(mob, models):
         kern = _group_kernel(mob, group[0], signed, n_abs, projection, surface_weights,
                              keep_modal)
-        offsets = {m: mob["velocity_frequency_offset"].sel(model=m).sel(n=signed).values
-                   for m in group}
+        offsets = {m: model_rows(mob, "velocity_frequency_offset", m, signed) for m in group}
         # shifted band assignment (rotating-frame models): the shift of each signed n (Hz)
         shifted = {m: [o / (2 * np.pi) for o in offsets[m]] for m in group
                    if np.any(offsets[m] != 0)}

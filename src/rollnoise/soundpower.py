@@ -186,9 +186,37 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
                     level_floor_db=LEVEL_FLOOR_DB,
                     overall="energetic sum of the A-weighted bands that the frequency rule "
                             "covers whole (band_in_overall)")
+    for name, values in track_velocities(responses, power["model"].values).items():
+        ds[name] = values
     if wheel is not None:
         ds.attrs["wheel"] = wheel
     return ds
+
+
+#: the responses' track vibration, carried in swl.nc for the total-noise stage
+TRACK_VELOCITIES = ("rail_integrated_mean_square_velocity", "sleeper_summed_mean_square_velocity")
+
+
+def track_velocities(responses: Sequence[xr.Dataset], models) -> dict[str, xr.DataArray]:
+    """The rail's ∫⟨v²⟩dx (model, speed_kmh, band, direction) and the sleepers' Σ⟨v²⟩
+    (model, speed_kmh, band) of one wheel's response datasets (sorted by speed), every speed
+    stacked at once; empty if a response lacks them (responses of the wheel alone)."""
+    if any(name not in r for r in responses for name in TRACK_VELOCITIES):
+        return {}
+    speeds = [float(r.attrs["speed_kmh"]) for r in responses]
+    out = {}
+    for name in TRACK_VELOCITIES:
+        first = responses[0][name].sel(model=models)
+        dims = ("model", "band", *[d for d in first.dims if d not in ("model", "band")])
+        values = np.stack([r[name].sel(model=models).transpose(*dims).values
+                           for r in responses], axis=1)
+        out[name] = xr.DataArray(values, dims=(dims[0], "speed_kmh", *dims[1:]),
+                                 coords={"speed_kmh": speeds,
+                                         **{d: first[d].values for d in dims[2:]}},
+                                 attrs={**first.attrs, "long_name": first.attrs.get(
+                                     "long_name", name.replace("_", " "))
+                                     + " (the response stage's, per speed)"})
+    return out
 
 
 def study_dataset(per_wheel: Mapping[str, xr.Dataset]) -> xr.Dataset:

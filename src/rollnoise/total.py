@@ -2,8 +2,9 @@
 
 The wheel's sound power is the sound-power stage's (:mod:`rollnoise.soundpower`, eq. 36);
 the track's follows from the vibration the response stage already integrates
-(:func:`rollnoise.interaction.wheel_response`) and a radiation efficiency per source, in the
-form of eq. (36) (docs/physics.md, "Total rolling noise"):
+(:func:`rollnoise.interaction.wheel_response`; the sound-power stage carries it into each
+wheel's swl.nc) and a radiation efficiency per source, in the form of eq. (36)
+(docs/physics.md, "Total rolling noise"):
 
 - **rail** per direction d (vertical, lateral), summed over the two directions:
   W_rail,d = ρ0 c0 σ_d b_d ∫⟨v_d²⟩dx, with ∫⟨v_d²⟩dx the band mean-square velocity of the
@@ -30,7 +31,7 @@ wheel-only ``swl.nc`` bit for bit.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 
 import numpy as np
 import xarray as xr
@@ -152,38 +153,23 @@ def wheel_band_power(swl: xr.Dataset) -> xr.DataArray:
     return swl["sound_power_band"].transpose("model", "speed_kmh", "band")
 
 
-def _track_velocities(responses: Sequence[xr.Dataset], swl: xr.Dataset, wheel: str):
+def _track_velocities(swl: xr.Dataset, wheel: str):
     """(rail ∫⟨v²⟩dx (model, speed_kmh, band, direction), sleepers Σ⟨v²⟩ (model, speed_kmh,
-    band)) of one wheel's response datasets, on the speeds, models and bands of its swl.nc."""
-    by_speed = {float(r.attrs["speed_kmh"]): r for r in responses}
-    speeds = [float(v) for v in swl["speed_kmh"].values]
-    missing = [v for v in speeds if v not in by_speed]
+    band)) of one wheel: the responses' track vibration that its swl.nc carries
+    (:func:`rollnoise.soundpower.track_velocities`)."""
+    names = soundpower.TRACK_VELOCITIES
+    missing = [name for name in names if name not in swl]
     if missing:
-        raise ValueError(f"total_swl: {wheel}: no response dataset for speeds {missing} km/h "
-                         "of its swl.nc")
-    models = swl["model"].values
-    names = ("rail_integrated_mean_square_velocity", "sleeper_summed_mean_square_velocity")
-    for v in speeds:
-        resp = by_speed[v]
-        for name in names:
-            if name not in resp:
-                raise ValueError(f"total_swl: {wheel} response at {v:g} km/h has no {name}; "
-                                 "rerun the response stage")
-        if not np.array_equal(resp["band"].values, swl["band"].values):
-            raise ValueError(f"total_swl: {wheel} response at {v:g} km/h has other bands than "
-                             "its swl.nc; rerun the sound-power stage")
-    # every speed's arrays stacked at once (a selection per speed costs more than the sums)
-    rail = np.stack([by_speed[v][names[0]].sel(model=models, direction=list(DIRECTIONS))
-                     .transpose("model", "band", "direction").values for v in speeds], axis=1)
-    sleeper = np.stack([by_speed[v][names[1]].sel(model=models).transpose("model", "band").values
-                        for v in speeds], axis=1)
-    coords = {"model": models, "speed_kmh": speeds, "band": swl["band"].values}
-    return (xr.DataArray(rail, dims=("model", "speed_kmh", "band", "direction"),
-                         coords={**coords, "direction": list(DIRECTIONS)}),
-            xr.DataArray(sleeper, dims=("model", "speed_kmh", "band"), coords=coords))
+        raise ValueError(f"total_swl: {wheel} swl.nc has no {', '.join(missing)}; rerun the "
+                         "sound-power stage (rule swl) from the response stage's datasets")
+    rail = swl[names[0]].sel(direction=list(DIRECTIONS)).transpose(
+        "model", "speed_kmh", "band", "direction")
+    sleeper = swl[names[1]].transpose("model", "speed_kmh", "band")
+    keep = ("model", "speed_kmh", "band", "direction")
+    return tuple(v.drop_vars([c for c in v.coords if c not in keep]) for v in (rail, sleeper))
 
 
-def wheel_total(swl: xr.Dataset, responses: Sequence[xr.Dataset], rail_sigma: xr.DataArray,
+def wheel_total(swl: xr.Dataset, rail_sigma: xr.DataArray,
                 rail_width: xr.DataArray, sleeper_sigma: np.ndarray, sleeper_area: float,
                 rho0: float, c0: float, wheel: str = "wheel") -> dict[str, xr.DataArray]:
     """Band sound powers (W) of one wheel: ``power`` (model, speed_kmh, band, source), the
@@ -192,7 +178,7 @@ def wheel_total(swl: xr.Dataset, responses: Sequence[xr.Dataset], rail_sigma: xr
     array as the sound-power stage sums the wheel's, so the wheel's equals swl.nc bit for
     bit."""
     w_wheel = wheel_band_power(swl)
-    rail_ms, sleeper_ms = _track_velocities(responses, swl, wheel)
+    rail_ms, sleeper_ms = _track_velocities(swl, wheel)
     sigma = rail_sigma.assign_coords(band=swl["band"].values)
     w_rail_d = rail_sound_power(rail_ms, sigma.transpose("band", "direction"), rail_width,
                                 rho0, c0).transpose("model", "speed_kmh", "band", "direction")
@@ -217,19 +203,18 @@ def wheel_total(swl: xr.Dataset, responses: Sequence[xr.Dataset], rail_sigma: xr
                  if c not in ("model", "speed_kmh", "band", "direction")])}
 
 
-def total_swl_dataset(swls: Mapping[str, xr.Dataset],
-                      responses: Mapping[str, Sequence[xr.Dataset]],
-                      rail_radiation: xr.Dataset, track_params: Mapping,
-                      radiation_params: Mapping) -> xr.Dataset:
+def total_swl_dataset(swls: Mapping[str, xr.Dataset], rail_radiation: xr.Dataset,
+                      track_params: Mapping, radiation_params: Mapping) -> xr.Dataset:
     """``total_swl.nc``: band sound power and level per (wheel, model, speed_kmh, band, source
     ∈ wheel, rail, sleeper, total), LWA per (wheel, model, speed_kmh, source), the rail's power
     per direction, the efficiencies used and (with ``eulerian``) LWA differences to it.
 
-    ``swls``: each wheel's ``swl.nc``; ``responses``: each wheel's response datasets;
-    ``rail_radiation``: ``radiation_efficiency`` (direction, frequency[, wavenumber_ratio]) and
+    ``swls``: each wheel's ``swl.nc`` (with the responses' track vibration,
+    :func:`rollnoise.soundpower.track_velocities`); ``rail_radiation``:
+    ``radiation_efficiency`` (direction, frequency[, wavenumber_ratio]) and
     ``radiating_width`` (direction), as written by rule rail_radiation; ``track_params``:
-    config ``track`` (with
-    ``sleeper_radiation``); ``radiation_params``: ``air_density``, ``sound_speed``."""
+    config ``track`` (with ``sleeper_radiation``); ``radiation_params``: ``air_density``,
+    ``sound_speed``."""
     check_sleeper_radiation(track_params)
     rho0 = float(radiation_params.get("air_density", 1.2))
     c0 = float(radiation_params.get("sound_speed", 343.0))
@@ -251,8 +236,8 @@ def total_swl_dataset(swls: Mapping[str, xr.Dataset],
     face = track_params["sleeper_radiation"]
     area = float(face["length"]) * float(face["width"])
     sleeper_sigma = sleeper_radiation_efficiency(centres, face["length"], face["width"], c0)
-    per_wheel = {w: wheel_total(swls[w], responses[w], rail_sigma, rail_width, sleeper_sigma,
-                                area, rho0, c0, w) for w in wheels}
+    per_wheel = {w: wheel_total(swls[w], rail_sigma, rail_width, sleeper_sigma, area, rho0, c0,
+                                w) for w in wheels}
     axis = xr.DataArray(wheels, dims="wheel", name="wheel")
     power = xr.concat([per_wheel[w]["power"] for w in wheels], dim=axis, join="outer",
                       fill_value=0.0).transpose("wheel", "model", "speed_kmh", "band", "source")

@@ -245,13 +245,9 @@ def total_wheels(w):
 
 
 def total_inputs(w):
-    """swl.nc and the responses at every speed of each wheel of the job's total (the main
-    study's files where a variant changes nothing they depend on)."""
-    speeds = job_config(w)["study"]["speeds_kmh"]
-    wheels = total_wheels(w)
-    return {"swl": [stage_file("swl", w, wheel) for wheel in wheels],
-            "responses": [stage_file("response", w, wheel, speed_label(v))
-                          for wheel in wheels for v in speeds]}
+    """swl.nc of each wheel of the job's total, which carries the responses' rail and sleeper
+    velocities (the main study's files where a variant changes nothing they depend on)."""
+    return {"swl": [stage_file("swl", w, wheel) for wheel in total_wheels(w)]}
 
 
 def total_outputs():
