@@ -733,6 +733,72 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                    keep_modal: bool = False, band_set: Mapping | None = None,
                    rail_cross_sign: float = 1.0, max_elements: int = 131_072,
                    rail_integral=None, outputs: WheelOutputs | None = None) -> xr.Dataset:
+    """Band-integrated contact forces and wheel mean-square velocities of every model: the
+    dataset of :func:`band_results` (same arguments)."""
+    out = mobility_outputs(mob, modes) if outputs is None else outputs
+    res = band_results(mob, modes, frequency, y_rail, y_contact, density, models, chunk,
+                       keep_modal, band_set, rail_cross_sign, max_elements, rail_integral, out)
+    ds = results_dataset(res, out, mob)
+    ds.attrs.update(frequency_rule=res.kind, frequency_nodes=int(res.nodes[0]))
+    return ds
+
+
+@dataclass(frozen=True)
+class BandResults:
+    """The band integrals of :func:`band_results` as arrays, model axis first after the
+    [with roughness, per unit roughness] axis of ``ms`` and ``point``: ``ms`` (2, model, |n|,
+    band, component), ``point`` (2, model, |n|, band, point), ``force`` and
+    ``force_transfer`` (model, band, direction), ``rail`` (model, band, 2 or 3) or None,
+    ``modal`` (model, |n|, band, mode, mode) or None; ``band_in_grid`` (band,), ``nodes``
+    (model,) the size of the rule each model was integrated on, ``kind`` the rule's kind."""
+
+    models: list
+    n_abs: list
+    band_set: dict
+    ms: np.ndarray
+    point: np.ndarray
+    force: np.ndarray
+    force_transfer: np.ndarray
+    rail: np.ndarray | None
+    modal: np.ndarray | None
+    band_in_grid: np.ndarray
+    nodes: np.ndarray
+    kind: str
+
+
+def merged_results(parts: Sequence[BandResults], models: Sequence[str]) -> BandResults:
+    """The results of several model groups (each on its own frequency rule, the same bands)
+    as one, models in the order ``models``."""
+    first = parts[0]
+    for p in parts[1:]:
+        if not (p.n_abs == first.n_abs and p.kind == first.kind
+                and np.array_equal(p.band_set["nominal"], first.band_set["nominal"])
+                and np.array_equal(p.band_in_grid, first.band_in_grid)
+                and (p.rail is None) == (first.rail is None)
+                and (p.modal is None) == (first.modal is None)):
+            raise ValueError("response: model groups integrated on different bands or "
+                             "harmonics cannot be merged")
+    where = {m: (k, i) for k, p in enumerate(parts) for i, m in enumerate(p.models)}
+    take = [where[m] for m in models]
+
+    def stacked(name, axis=0):
+        arrays = [getattr(parts[k], name) for k, _ in take]
+        if arrays[0] is None:
+            return None
+        return np.stack([np.take(a, i, axis=axis) for a, (_, i) in
+                         zip(arrays, take, strict=True)], axis=axis)
+
+    return BandResults(list(models), first.n_abs, first.band_set, stacked("ms", 1),
+                       stacked("point", 1), stacked("force"), stacked("force_transfer"),
+                       stacked("rail"), stacked("modal"), first.band_in_grid,
+                       stacked("nodes"), first.kind)
+
+
+def band_results(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contact,
+                 density=None, models: Sequence[str] | None = None, chunk: int = 10000,
+                 keep_modal: bool = False, band_set: Mapping | None = None,
+                 rail_cross_sign: float = 1.0, max_elements: int = 131_072,
+                 rail_integral=None, outputs: WheelOutputs | None = None) -> BandResults:
     """Band-integrated contact forces and wheel mean-square velocities of every model.
 
     ``frequency``: the frequency rule, a :class:`rollnoise.quadrature.Quadrature` (nodes and
@@ -853,24 +919,9 @@ def response_bands(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_cont
                                else [w0] * len(signed))
                     _accumulate_modal(modal[i], kern, h, signed, n_abs, g, f, weights,
                                       offsets[m], coherent)
-    extra = {}
-    if rail is not None:
-        extra["rail_integrated_mean_square_velocity"] = (
-            ("model", "band", "direction"), rail[..., :2], {
-            "units": "m3 s-2", "long_name": "band rail mean-square velocity integrated along "
-            "the rail, both sides of the contact, per direction (each driven by its own contact "
-            "force component)"})
-        if rail.shape[-1] == 3:
-            extra["sleeper_summed_mean_square_velocity"] = (("model", "band"), rail[..., 2], {
-                "units": "m2 s-2", "long_name": "band vertical mean-square velocity of the "
-                "sleepers summed over all sleepers (continuous-support equivalent: "
-                "|T|^2/d times the rail's integral, rollnoise.rail)"})
-    extra["band_in_grid"] = ("band", quad.bands_covered(lower, upper).astype(np.int8), {
-        "units": "1", "long_name": "band wholly inside the integration range"})
-    ds = _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal,
-                           out, mob, extra)
-    ds.attrs.update(frequency_rule=quad.kind, frequency_nodes=quad.size)
-    return ds
+    return BandResults(list(models), n_abs, band_set, ms, point, force, force_transfer, rail,
+                       modal, quad.bands_covered(lower, upper).astype(np.int8),
+                       np.full(nm, quad.size), quad.kind)
 
 
 def _shifted_band_sums(quad: quadrature.Quadrature, lower, upper, shifts, sl, values,
@@ -908,8 +959,27 @@ def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w):
         target[b] += a.T @ a.conj()
 
 
-def _response_dataset(models, n_abs, band_set, ms, point, force, force_transfer, modal, out,
-                      mob, extra) -> xr.Dataset:
+def results_dataset(res: BandResults, out: WheelOutputs, mob: xr.Dataset) -> xr.Dataset:
+    """The response dataset of :class:`BandResults` (variables, coordinates and attributes:
+    docs/architecture.md, response stage)."""
+    models, n_abs, band_set = res.models, res.n_abs, res.band_set
+    ms, point, force, force_transfer, modal = (res.ms, res.point, res.force,
+                                               res.force_transfer, res.modal)
+    rail = res.rail
+    extra = {}
+    if rail is not None:
+        extra["rail_integrated_mean_square_velocity"] = (
+            ("model", "band", "direction"), rail[..., :2], {
+            "units": "m3 s-2", "long_name": "band rail mean-square velocity integrated along "
+            "the rail, both sides of the contact, per direction (each driven by its own contact "
+            "force component)"})
+        if rail.shape[-1] == 3:
+            extra["sleeper_summed_mean_square_velocity"] = (("model", "band"), rail[..., 2], {
+                "units": "m2 s-2", "long_name": "band vertical mean-square velocity of the "
+                "sleepers summed over all sleepers (continuous-support equivalent: "
+                "|T|^2/d times the rail's integral, rollnoise.rail)"})
+    extra["band_in_grid"] = ("band", res.band_in_grid, {
+        "units": "1", "long_name": "band wholly inside the integration range"})
     coords = {
         "model": list(models), "n": ("n", np.asarray(n_abs), {
             "long_name": "nodal diameters |n| (+n and -n combined, eqs. 32-35)", "units": "1"}),
@@ -1000,18 +1070,17 @@ def wheel_response(mob: xr.Dataset, modes: xr.Dataset, rough: xr.Dataset,
     else:
         edges = np.append(rough["wavelength_lower"].values, rough["wavelength_upper"].values[-1])
         rules = group_rules(params["frequency"], mob, speed_kmh, edges, track_mobility)
-    parts, outputs = [], mobility_outputs(mob, modes)
-    for group, group_rule, group_bands in rules:
-        part = _response_on_rule(mob, modes, rough, contact_filter, params, speed_kmh, group,
-                                 group_rule, group_bands, track_mobility, outputs)
-        part["frequency_nodes"] = ("model", np.full(len(group), group_rule.size), {
-            "units": "1", "long_name": "nodes of the frequency rule the model was integrated "
-            "on (adaptive: one rule per group of models with the same poles)"})
-        parts.append(part)
-    ds = (parts[0] if len(parts) == 1 else
-          xr.concat(parts, dim="model", data_vars="minimal", coords="minimal",
-                    compat="equals", combine_attrs="override").sel(model=models))
-    ds.attrs["frequency_nodes"] = int(sum(r.size for _, r, _ in rules))
+    outputs = mobility_outputs(mob, modes)
+    res = merged_results([_response_on_rule(mob, modes, rough, contact_filter, params,
+                                            speed_kmh, group, group_rule, group_bands,
+                                            track_mobility, outputs)
+                          for group, group_rule, group_bands in rules], models)
+    ds = results_dataset(res, outputs, mob)
+    ds["frequency_nodes"] = ("model", res.nodes, {
+        "units": "1", "long_name": "nodes of the frequency rule the model was integrated on "
+        "(adaptive: one rule per group of models with the same poles)"})
+    ds.attrs.update(frequency_rule=res.kind,
+                    frequency_nodes=int(sum(r.size for _, r, _ in rules)))
     return ds
 
 
@@ -1040,8 +1109,8 @@ def group_rules(frequency: Mapping, mob: xr.Dataset, speed_kmh: float, wavelengt
 
 
 def _response_on_rule(mob, modes, rough, contact_filter, params, speed_kmh, models, rule,
-                      band_set, track_mobility, outputs) -> xr.Dataset:
-    """:func:`response_bands` of ``models`` on one frequency rule, with the rail and contact
+                      band_set, track_mobility, outputs) -> BandResults:
+    """:func:`band_results` of ``models`` on one frequency rule, with the rail and contact
     mobilities, the filtered roughness and the rail's and sleepers' integrals at its nodes."""
     y_track = track_mobility(rule.frequency)
     density = roughness_density(rule, speed_kmh, rough, contact_filter)
@@ -1051,11 +1120,11 @@ def _response_on_rule(mob, modes, rough, contact_filter, params, speed_kmh, mode
     sleepers = (np.abs(rail.sleeper_transmissibility(rule.frequency, params["track"])) ** 2
                 / params["track"]["support_spacing"] * rail_integral[:, 0])
     rail_integral = np.column_stack([rail_integral, sleepers])
-    # Y_t holds rail + contact; response_bands adds them, so pass the sum once
+    # Y_t holds rail + contact; band_results adds them, so pass the sum once
     modal = params.get("radiation", {}).get("model") == "modal"
-    return response_bands(mob, modes, rule, y_track, np.zeros_like(y_track), density,
-                          models=models, band_set=band_set, rail_integral=rail_integral,
-                          outputs=outputs, keep_modal=modal)
+    return band_results(mob, modes, rule, y_track, np.zeros_like(y_track), density,
+                        models=models, band_set=band_set, rail_integral=rail_integral,
+                        outputs=outputs, keep_modal=modal)
 
 
 # ----------------------------------------------------------------------------- coupled poles
