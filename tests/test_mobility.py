@@ -388,6 +388,28 @@ def test_closed_form_of_uncoupled_modes_equals_the_general_eigensolution(ring, n
     assert mb.decoupled_pole_residue(coupled, 100.0) is None
 
 
+@pytest.mark.parametrize("n", [0, 2])
+def test_left_factors_are_the_velocity_columns_of_the_inverse_eigenvectors(ring, n):
+    """pole_residue's left factors l_k (solved for the velocity columns of V⁻¹ only) equal
+    those columns of the full inverse of the eigenvector matrix, written here (the Eulerian
+    ring system with stress stiffening at 500 km/h, coupled, damped), and l_k r_k reproduce
+    the modal receptance: Σ_k r_k l_kᵀ/(iω − λ_k) against a direct solve of eq. (24)."""
+    from rollnoise import rotation
+
+    omega = float(rotation.angular_speed(500.0, ring.attrs["r0"]))
+    system = rotation.modal_system(ring, n, "eulerian", rotation.EFFECTS, DAMPING)
+    poles, right, left = mb.pole_residue(system, omega)
+    values, vectors = np.linalg.eig(rotation.state_matrix(system, omega)[0])
+    size = len(system.omega0)
+    raw = (-1j * vectors[:size] / rotation.state_scale(system.omega0)[:, None]).T
+    big = raw[np.arange(raw.shape[0]), np.argmax(np.abs(raw), axis=1)]
+    phase = big / np.abs(big)
+    np.testing.assert_allclose(right, raw / phase[:, None], rtol=0, atol=1e-14)
+    reference = np.linalg.inv(vectors)[:, size:] * phase[:, None]
+    np.testing.assert_allclose(left, reference, rtol=0, atol=1e-13 * np.abs(reference).max())
+    assert mb.decomposition_error(system, omega, poles, right, left) < 1e-10
+
+
 @pytest.mark.parametrize("model", ["eulerian", "eulerian_stress_stiffening"])
 def test_negative_harmonics_have_the_eigensolution_of_their_own_system(ring, model):
     """wheel_mobility takes the −n decomposition as the conjugate of the +n one; the reference

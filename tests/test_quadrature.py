@@ -383,3 +383,18 @@ def test_frequency_config_errors_name_the_key():
     with pytest.raises(ConfigError, match="frequency.adaptive.max_width"):
         quadrature.check_frequency({**base, "adaptive": {"max_width": 2.0}})
     quadrature.check_frequency(base)
+
+
+def test_wheel_sums_equal_the_direct_sums_over_poles():
+    """_wheel_sums (chunked Cauchy rows, the derivative from P² times −λ_k C_k) equals the
+    straightforward sums Σ_k z C_k/(z − λ_k) and −Σ_k λ_k C_k/(z − λ_k)², written here per
+    root, for roots spread over several chunks and a chunk size that does not divide them."""
+    mob = _many_mode_mobility()
+    poles, residues = ia._contact_terms(mob, "nonrotating")
+    rng = np.random.default_rng(3)
+    z = (-rng.uniform(1, 50, 37) + 2j * np.pi * rng.uniform(100, 10000, 37))
+    y, dy = ia._wheel_sums(z, poles, residues.reshape(-1, 4), chunk=16)
+    y_ref = np.array([np.einsum("k,kij->ij", s / (s - poles), residues) for s in z])
+    dy_ref = np.array([np.einsum("k,kij->ij", -poles / (s - poles) ** 2, residues) for s in z])
+    np.testing.assert_allclose(y, y_ref, rtol=0, atol=1e-13 * np.abs(y_ref).max())
+    np.testing.assert_allclose(dy, dy_ref, rtol=0, atol=1e-13 * np.abs(dy_ref).max())

@@ -1050,10 +1050,12 @@ def _contact_terms(mob: xr.Dataset, model: str):
     """Poles λ_k (pole,) and contact residues C_k (pole, 2, 2) of every signed n below fmax,
     with the wheel's contact mobility Y_w(s) = s Σ_k C_k/(s − λ_k) + M/s (M the rigid-body
     inverse mass)."""
-    poles = mob["poles"].sel(model=model).values
-    residues = mob["contact_residue"].sel(model=model).values
+    index = list(mob["model"].values).index(model)
+    poles = mob["poles"].transpose("model", "n", "pole").values[index]
+    residues = mob["contact_residue"].transpose("model", "n", "pole", ...).values[index]
     if "pole_count" in mob:
-        keep = np.arange(poles.shape[-1]) < mob["pole_count"].sel(model=model).values[:, None]
+        count = mob["pole_count"].transpose("model", "n").values[index]
+        keep = np.arange(poles.shape[-1]) < count[:, None]
     else:
         keep = np.ones(poles.shape, bool)
     return poles[keep], residues[keep].reshape(-1, 2, 2)
@@ -1160,6 +1162,7 @@ def _wheel_sums(z: np.ndarray, poles: np.ndarray, flat: np.ndarray, chunk: int =
     dy = np.empty((z.size, 4), dtype=complex)
     p = np.empty((min(chunk, z.size), poles.size), dtype=complex)
     q = np.empty_like(p)
+    negative = -poles                    # −λ_k: (−λ_k P_k) P_k = −(λ_k P_k) P_k exactly
     for start in range(0, z.size, chunk):
         part = z[start:start + chunk]
         pp, qq = p[:part.size], q[:part.size]
@@ -1167,9 +1170,8 @@ def _wheel_sums(z: np.ndarray, poles: np.ndarray, flat: np.ndarray, chunk: int =
         np.divide(1.0, pp, out=pp)
         np.multiply(part[:, None], pp, out=qq)
         np.matmul(qq, flat, out=y[start:start + part.size])
-        np.multiply(poles[None, :], pp, out=qq)
+        np.multiply(negative[None, :], pp, out=qq)
         qq *= pp
-        np.negative(qq, out=qq)
         np.matmul(qq, flat, out=dy[start:start + part.size])
     return y.reshape(-1, 2, 2), dy.reshape(-1, 2, 2)
 

@@ -88,11 +88,10 @@ def pole_residue(system: rotation.ModalSystem, omega: float):
     """
     a = rotation.state_matrix(system, omega)[0]
     values, vectors = np.linalg.eig(a)
-    inverse = np.linalg.inv(vectors)
     size = len(system.omega0)
     scale = rotation.state_scale(system.omega0)
     right = (-1j * vectors[:size, :] / scale[:, None]).T
-    left = inverse[:, size:]
+    left = np.linalg.solve(vectors, np.eye(2 * size, size, -size))          # (V⁻¹)[:, m:]
     big = right[np.arange(right.shape[0]), np.argmax(np.abs(right), axis=1)]
     phase = np.where(big != 0, big / np.where(big != 0, np.abs(big), 1), 1)
     return 1j * values, right / phase[:, None], left * phase[:, None]
@@ -211,10 +210,11 @@ def rigid_poles(poles) -> np.ndarray:
 def _frame_pole_residue(modes, n, omega, frame, effects, damping, model, cache=None):
     """Poles and residues of one frame and set of effects (the moving-load models then shift
     the poles, eq. 29), from :func:`_frame_decomposition` of |n|."""
-    keep = rotation.active_modes(modes, n)
+    cache = {} if cache is None else cache
+    keep = _cached(cache, ("active", abs(int(n))), rotation.active_modes, modes, abs(int(n)))
     poles, right, left = _frame_decomposition(modes, n, omega, frame, effects, damping, model,
-                                              {} if cache is None else cache)
-    phi = contact_shape(modes, n)[keep]                              # (mode, direction)
+                                              cache)
+    phi = _cached(cache, ("contact_shape", int(n)), contact_shape, modes, n)[keep]
     force = left @ np.conj(phi)                                       # (pole, force_dir)
     response = right @ phi                                            # (pole, direction)
     contact = response[:, :, None] * force[:, None, :]
@@ -232,7 +232,7 @@ def _frame_decomposition(modes, n, omega, frame, effects, damping, model, cache:
     :func:`decoupled_pole_residue` where the modes are uncoupled, else :func:`pole_residue`."""
     key = ("decomposition", frame, effects, abs(int(n)))
     if key not in cache:
-        keep = rotation.active_modes(modes, abs(n))
+        keep = _cached(cache, ("active", abs(int(n))), rotation.active_modes, modes, abs(int(n)))
         system = regularise_rigid_modes(rotation.restrict_modes(
             rotation.modal_system(modes, abs(n), frame, effects, damping), keep))
         frame_omega = 0.0 if frame == "lagrangian" else omega
@@ -253,6 +253,13 @@ def _frame_decomposition(modes, n, omega, frame, effects, damping, model, cache:
         cache[key] = terms, real
     terms, real = cache[key]
     return terms if n >= 0 or real else tuple(np.conj(t) for t in terms)
+
+
+def _cached(cache: dict, key, function, *args):
+    """``function(*args)``, computed once per ``key`` of ``cache`` (one speed's wheel models)."""
+    if key not in cache:
+        cache[key] = function(*args)
+    return cache[key]
 
 
 def rigid_body_inverse_mass(mass: float, roll_inertia: float, half_spacing: float, r0: float,
@@ -316,7 +323,9 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     size = modes.sizes["mode"]
     directions = list(modes["contact_shape"]["direction"].values)
     nd = len(directions)
-    npole = 2 * max(rotation.active_modes(modes, n).size for n in harmonics)
+    cache: dict = {}
+    npole = 2 * max(_cached(cache, ("active", abs(n)), rotation.active_modes, modes, abs(n)).size
+                    for n in harmonics)
     shape = (len(models), len(harmonics), npole)
     poles = np.full(shape, PADDING_POLE, dtype=complex)
     count = np.zeros(shape[:2], dtype=np.int32)
@@ -324,7 +333,6 @@ def wheel_mobility(modes: xr.Dataset, speed_kmh: float, models: Sequence[str] = 
     force = np.zeros(shape + (nd,), dtype=complex)
     contact = np.zeros(shape + (nd, nd), dtype=complex)
     offset = np.zeros(shape[:2])
-    cache: dict = {}
     for i, model in enumerate(models):
         for j, n in enumerate(harmonics):
             terms = model_pole_residue(modes, n, omega, model, damping, cache)
