@@ -200,9 +200,20 @@ def wheelset_wheel(config: Mapping) -> str | None:
     wheels_dir = Path(config.get("wheels_dir", "config/wheels"))
     for wheel in config["study"]["wheels"]:
         path = wheels_dir / f"{wheel}.yaml"
-        if path.is_file() and load_yaml(path).get("kind") == "wheelset":
+        if path.is_file() and _profile_kind(path) == "wheelset":
             return wheel
     return None
+
+
+def _profile_kind(path: Path):
+    """The ``kind`` of a wheel profile file, without the copy of the whole profile that
+    :func:`load_yaml` gives each caller (the rules' input functions ask for every job)."""
+    stat = path.stat()
+    try:
+        data = _parsed_yaml(str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+    return data.get("kind") if isinstance(data, dict) else None
 
 
 def rigid_body_params(config: Mapping, wheel: str) -> dict | None:
