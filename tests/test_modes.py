@@ -182,3 +182,39 @@ def test_hermitian_projection_equals_the_complex_product():
         got = modes.hermitian_projection(A, phi)
         np.testing.assert_allclose(got, expected, rtol=0, atol=1e-13 * np.abs(expected).max())
     assert len(modes._SPLITS) >= 3
+
+
+def test_stored_matrices_give_the_assembled_tilde_stiffness(setup):
+    """The real tilde stiffness combined from K0, K1, K2 on the shared pattern (same / cross
+    split) equals fe.stiffness's complex S^H K(n) S, entry by entry, for n = 0..3."""
+    mesh, mats, _ = setup
+    stored = modes.StoredMatrices(mesh, mats)
+    for n in range(4):
+        expected = fe.stiffness(mats, n, form="tilde", constrained=False)
+        got = stored.tilde_stiffness(n)
+        assert abs(got - expected).max() == 0.0
+        T = fe.constraint_basis(mats, n, "tilde")
+        K, M, _ = modes.reduced_system(mats, n, stored)
+        assert abs(K - T.T @ expected @ T).max() == 0.0
+        assert abs(M - T.T @ fe.mass(mats) @ T).max() == 0.0
+
+
+def test_kronecker_projections_equal_the_assembled_ones(setup):
+    """φ_n^H A φ_n of M, G, B from three node-mass products m φ_c equals the projection of
+    the assembled matrices (hermitian_projection), and the mass product equals M φ to the
+    last bit; a mass matrix that is not m ⊗ I switches the Kronecker path off."""
+    mesh, mats, _ = setup
+    stored = modes.StoredMatrices(mesh, mats)
+    assert stored.kronecker
+    phi = np.random.default_rng(3).standard_normal((int(mats.attrs["n_dof"]), 6))
+    products = modes.node_products(stored.node_mass, phi)
+    np.testing.assert_array_equal(modes.kronecker_product(products, np.eye(3)),
+                                  fe.mass(mats) @ phi)
+    for name, block in (("M", np.eye(3)), ("G", fe.J_ROTATION), ("B", fe.E_PROJECTION)):
+        expected = modes.hermitian_projection(fe.matrix(mats, name), phi)
+        np.testing.assert_allclose(modes.kronecker_projection(products, block, phi), expected,
+                                   rtol=0, atol=1e-14 * np.abs(expected).max())
+    perturbed = mats.copy()
+    perturbed["M"] = mats["M"] * (1 + 1e-9 * (np.arange(mats["M"].size) % 3 == 1))
+    assert not modes.StoredMatrices(mesh, perturbed).kronecker
+

@@ -43,11 +43,95 @@ def _shift_invert(A):
                      options={"SymmetricMode": True})
 
 
-def reduced_system(mats, n: int):
+class StoredMatrices:
+    """The n-independent parts of every harmonic: the stored matrices as CSR on their shared
+    pattern, its :class:`CouplingSplit`, the node mass matrix m (M = m ⊗ I, G = m ⊗ J,
+    B = m ⊗ E when assembled so: ``kronecker``), the surface operators and the nodal-circle
+    path.
+
+    Built once per modal basis (before the workers fork), so a harmonic only combines values:
+    the real tilde stiffness S^H K(n) S with K(n) = K0 + in K1 − n² K2 is, entry by entry,
+    K0 − n² K2 where rows and columns are both u_θ or both not (``same``) and −n·(±K1) on the
+    u_θ coupling (``cross``, the split's sign): the real part of S^H (i n K1) S there.
+    """
+
+    def __init__(self, mesh: xr.Dataset | None, mats: xr.Dataset):
+        names = ["K0", "K1", "K2", "M", "G", "B"] + (["Kg0", "Kg1", "Kg2"] if "Kg0" in mats
+                                                      else [])
+        self.csr = {name: fe.matrix(mats, name) for name in names}
+        self.split = coupling_split(self.csr["K0"])
+        if not all(self.split.matches(A) for A in self.csr.values()):
+            raise ValueError("StoredMatrices: the stored matrices do not share one pattern")
+        self.node_mass = self.csr["M"][0::3, 0::3].tocsr()
+        self.blocks = {"M": np.eye(3), "G": fe.J_ROTATION, "B": fe.E_PROJECTION}
+        self.kronecker = all(_equal(sp.kron(self.node_mass, block, format="csr"),
+                                    self.csr[name]) for name, block in self.blocks.items())
+        if mesh is not None:
+            n_dof = int(mats.attrs["n_dof"])
+            self.surfaces = {name: surface_operator(mesh, tags, n_dof) for name, tags in
+                             (("surface_gram_radial", RADIAL_TAGS),
+                              ("surface_gram_axial", AXIAL_TAGS))}
+            self.path = face_path(mesh)
+
+    def on_pattern(self, data: np.ndarray) -> sp.csr_matrix:
+        return sp.csr_matrix((data, self.split.indices, self.split.indptr),
+                             shape=self.split.shape)
+
+    def tilde_stiffness(self, n: int) -> sp.csr_matrix:
+        """Real tilde stiffness S^H K(n) S (unconstrained) on the shared pattern."""
+        K0, K1, K2 = (self.csr[name].data for name in ("K0", "K1", "K2"))
+        same, cross = self.split.same, self.split.cross
+        data = np.empty_like(K0)
+        data[same] = K0[same] - n**2 * K2[same]
+        data[cross] = -n * (K1[cross] * self.split.sign)
+        return self.on_pattern(data)
+
+    def geometric_stiffness_parts(self, n: int) -> list[np.ndarray]:
+        """Real and imaginary values of K_g(n) = Kg0 + in Kg1 + n² Kg2 on the pattern."""
+        Kg0, Kg1, Kg2 = (self.csr[name].data for name in ("Kg0", "Kg1", "Kg2"))
+        return [Kg0 + n**2 * Kg2, n * Kg1]
+
+
+def _equal(A: sp.csr_matrix, B: sp.csr_matrix) -> bool:
+    """Same shape and exactly the same values (stored zeros aside)."""
+    return A.shape == B.shape and (A != B).nnz == 0
+
+
+def node_products(node_mass: sp.csr_matrix, phi: np.ndarray) -> list[np.ndarray]:
+    """m φ_c (node, mode) of each displacement component c of the shapes φ (dof, mode)."""
+    nodal = phi.reshape(node_mass.shape[0], 3, phi.shape[1])
+    return [node_mass @ np.ascontiguousarray(nodal[:, c]) for c in range(3)]
+
+
+def kronecker_product(products: list[np.ndarray], block: np.ndarray) -> np.ndarray:
+    """(m ⊗ C) φ (dof, mode) from the :func:`node_products` m φ_c: row c of node i is
+    Σ_d C_cd (m φ_d)_i. With one entry ±1 per row of C (I, J, E) this is the CSR product of
+    the assembled m ⊗ C to the last bit (the same sums; the zeros of the pattern add 0)."""
+    out = np.zeros((products[0].shape[0], 3, products[0].shape[1]))
+    for c, d in zip(*np.nonzero(block), strict=True):
+        out[:, c] += block[c, d] * products[d]
+    return out.reshape(-1, products[0].shape[1])
+
+
+def kronecker_projection(products: list[np.ndarray], block: np.ndarray,
+                         phi: np.ndarray) -> np.ndarray:
+    """:func:`hermitian_projection` of A = m ⊗ C (the mass-like matrices M, G, B): the split
+    by u_θ dofs acts on the 3 × 3 block C (``same``: both or neither index u_θ; ``cross``:
+    signed + in the u_θ column, − in the u_θ row), so three products m φ_c serve M, G and B
+    where the CSR products pass over the nine-fold pattern of each."""
+    theta = np.arange(3) == 1
+    same = theta[:, None] == theta[None, :]
+    parts = (np.where(same, block, 0.0), np.where(same, 0.0, block * np.where(theta, 1.0, -1.0)))
+    return (phi.T @ kronecker_product(products, parts[0])
+            + 1j * (phi.T @ kronecker_product(products, parts[1])))
+
+
+def reduced_system(mats, n: int, stored: StoredMatrices | None = None):
     """Constrained real tilde stiffness and mass of harmonic n, and the basis T (u = T q)."""
+    stored = StoredMatrices(None, mats) if stored is None else stored
     T = fe.constraint_basis(mats, n, "tilde")
-    K = (T.T @ fe.stiffness(mats, n, form="tilde", constrained=False) @ T).tocsc()
-    M = (T.T @ fe.matrix(mats, "M") @ T).tocsc()
+    K = (T.T @ stored.tilde_stiffness(n) @ T).tocsc()
+    M = (T.T @ stored.csr["M"] @ T).tocsc()
     return K, M, T
 
 
@@ -87,7 +171,10 @@ def _eigen(K, M, k: int, wheel: str, n: int):
 
 
 def _mass_normalise(vecs: np.ndarray, M) -> np.ndarray:
-    vecs = vecs / np.sqrt(np.einsum("ij,ij->j", vecs, M @ vecs))
+    """Shapes scaled to φᵀMφ = 1, largest component positive; ``M``: the mass matrix or
+    the product M @ vecs."""
+    mass_vecs = M if isinstance(M, np.ndarray) else M @ vecs
+    vecs = vecs / np.sqrt(np.einsum("ij,ij->j", vecs, mass_vecs))
     big = np.argmax(np.abs(vecs), axis=0)
     return vecs * np.sign(vecs[big, np.arange(vecs.shape[1])])
 
@@ -153,8 +240,13 @@ def hermitian_projection(A, phi: np.ndarray) -> np.ndarray:
     the nonzeros of A where A a and A t take two.
     """
     A = sp.csr_matrix(A)
-    split = coupling_split(A)
     parts = [A.data] if not np.iscomplexobj(A.data) else [A.data.real, A.data.imag]
+    return split_projection(coupling_split(A), parts, phi)
+
+
+def split_projection(split: CouplingSplit, parts, phi: np.ndarray) -> np.ndarray:
+    """:func:`hermitian_projection` of the matrix with values ``parts`` = [real] or
+    [real, imaginary] on the pattern of ``split``."""
     out = []
     for data in parts:
         same, cross = split.blocks(data)
@@ -246,8 +338,9 @@ def padded(values: np.ndarray, count: int, axes, fill) -> np.ndarray:
     return np.pad(values, width, constant_values=fill)
 
 
-#: (mesh, matrices) seen by the worker processes of :func:`_map_harmonics` (set before fork).
-_WORKER_DATA: tuple[xr.Dataset, xr.Dataset] | None = None
+#: (mesh, matrices, their :class:`StoredMatrices`) seen by the worker processes of
+#: :func:`_map_harmonics` (set before fork).
+_WORKER_DATA: tuple[xr.Dataset, xr.Dataset, StoredMatrices] | None = None
 
 
 def _harmonic_task(n: int, fmax: float, wheel: str, data=None):
@@ -258,14 +351,14 @@ def _harmonic_task(n: int, fmax: float, wheel: str, data=None):
     largest count of all n for every n cost three times the eigen-solutions of the wheelset.
     One reduced system serves the count and the solve.
     """
-    mesh, mats = _WORKER_DATA if data is None else data
+    mesh, mats, stored = _WORKER_DATA if data is None else data
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        K, M, T = reduced_system(mats, n)
+        K, M, T = reduced_system(mats, n, stored)
         count = count_below(K, M, fmax)
         vals, vecs = _eigen(K, M, count, wheel, n)
         f = frequencies_hz(vals)
-        parts = project_harmonic(mesh, mats, n, T @ vecs)
+        parts = project_harmonic(mesh, mats, n, T @ vecs, stored)
     return count, f, parts, [str(w.message) for w in caught]
 
 
@@ -276,7 +369,8 @@ def _map_harmonics(task, harmonics, data, workers: int, *args) -> dict:
 
     Each harmonic is independent (its own factorisation, eigensolve and projections), so the
     parallel results are those of the serial loop. Workers inherit ``data`` = (mesh, mats) by
-    fork (no copy) and return only the small modal arrays.
+    fork (no copy) and return only the small modal arrays; ``data`` = (mesh, mats, stored)
+    holds the n-independent :class:`StoredMatrices` built once.
     """
     global _WORKER_DATA
     _WORKER_DATA = data
@@ -287,7 +381,8 @@ def _map_harmonics(task, harmonics, data, workers: int, *args) -> dict:
         _WORKER_DATA = None
 
 
-def project_harmonic(mesh: xr.Dataset, mats: xr.Dataset, n: int, vecs: np.ndarray) -> dict:
+def project_harmonic(mesh: xr.Dataset, mats: xr.Dataset, n: int, vecs: np.ndarray,
+                     stored: StoredMatrices | None = None) -> dict:
     """Mass-normalised shapes of harmonic n (dof, mode) reduced to the arrays of modes.nc.
 
     Returns per-n arrays: gyroscopic, centrifugal, geometric_stiffness (mode, mode2),
@@ -295,16 +390,26 @@ def project_harmonic(mesh: xr.Dataset, mats: xr.Dataset, n: int, vecs: np.ndarra
     (mode, point, 3), boundary_shape (bnode, 3, mode), kinetic_fraction (mode, 3),
     nodal_circles (mode; before the axial-label mask).
     """
+    stored = StoredMatrices(mesh, mats) if stored is None else stored
     n_dof = int(mats.attrs["n_dof"])
     count = vecs.shape[1]
-    M = fe.matrix(mats, "M")
-    phi = _mass_normalise(vecs, M)
-    out = {"gyroscopic": hermitian_projection(fe.matrix(mats, "G"), phi),
-           "centrifugal": hermitian_projection(fe.matrix(mats, "B"), phi),
-           "geometric_stiffness": (hermitian_projection(fe.geometric_stiffness(mats, n=n), phi)
+    if stored.kronecker:
+        phi = _mass_normalise(vecs, kronecker_product(node_products(stored.node_mass, vecs),
+                                                      stored.blocks["M"]))
+        products = node_products(stored.node_mass, phi)
+        out = {"gyroscopic": kronecker_projection(products, stored.blocks["G"], phi),
+               "centrifugal": kronecker_projection(products, stored.blocks["B"], phi)}
+        mass_phi = kronecker_product(products, stored.blocks["M"])
+    else:
+        phi = _mass_normalise(vecs, stored.csr["M"] @ vecs)
+        out = {name: split_projection(stored.split, [stored.csr[key].data], phi)
+               for name, key in (("gyroscopic", "G"), ("centrifugal", "B"))}
+        mass_phi = stored.csr["M"] @ phi
+    out |= {"geometric_stiffness": (split_projection(stored.split,
+                                                    stored.geometric_stiffness_parts(n), phi)
                                    if "Kg0" in mats else np.zeros((count, count), complex))}
-    for name, tags in (("surface_gram_radial", RADIAL_TAGS), ("surface_gram_axial", AXIAL_TAGS)):
-        P, w = surface_operator(mesh, tags, n_dof)
+    for name in ("surface_gram_radial", "surface_gram_axial"):
+        P, w = stored.surfaces[name]
         area = float(w.sum())
         un = P @ phi
         out[name] = (un.T * w) @ un / area if area > 0 else np.zeros((count, count))
@@ -316,8 +421,8 @@ def project_harmonic(mesh: xr.Dataset, mats: xr.Dataset, n: int, vecs: np.ndarra
                                    for node in (contact, web_centre)], axis=1)
     out["boundary_shape"] = nodal[np.unique(mesh["boundary_edges"].values)]
     out["kinetic_fraction"] = np.einsum("ncm,ncm->mc", nodal,
-                                        (M @ phi).reshape(n_dof // 3, 3, count))
-    path = face_path(mesh)
+                                        mass_phi.reshape(n_dof // 3, 3, count))
+    path = stored.path
     out["nodal_circles"] = (nodal_circles(nodal[path, 2]) if path.size
                             else np.full(count, -1, dtype=np.int64))
     return out
@@ -344,9 +449,9 @@ def modal_basis(mesh: xr.Dataset, mats: xr.Dataset, harmonics=range(0, 11),
     wheel = str(mesh.attrs.get("name", mats.attrs.get("name", "?")))
     n_dof = int(mats.attrs["n_dof"])
     solved = {}
-    for n, (count, f, parts, messages) in _map_harmonics(_harmonic_task, harmonics,
-                                                         (mesh, mats), workers, fmax,
-                                                         wheel).items():
+    data = (mesh, mats, StoredMatrices(mesh, mats))
+    for n, (count, f, parts, messages) in _map_harmonics(_harmonic_task, harmonics, data,
+                                                         workers, fmax, wheel).items():
         for message in messages:
             warnings.warn(message, stacklevel=2)
         if np.count_nonzero(f < fmax) < count:
