@@ -125,16 +125,19 @@ def boundary_from_mesh(mesh: xr.Dataset, frequency_max: float = 10000.0,
     src_node = [[int(c), int(c), int(c)] for c in corner_ids]
     src_w = [[1.0, 0.0, 0.0] for _ in corner_ids]
     elements, el_tag, el_edge = [], [], []
+    inner_points = {}  # m → the 2m − 1 inner node parameters ξ and their shape functions
     for nodes, Xe, tag, edge, composite in segments:  # a few hundred: build the index lists
-        me = 1 if composite else m[edge]
-        xi = np.linspace(-1.0, 1.0, 2 * me + 1)
-        N, _ = shape_functions(xi[1:-1])
+        me = 1 if composite else int(m[edge])
+        if me not in inner_points:
+            xi = np.linspace(-1.0, 1.0, 2 * me + 1)[1:-1]
+            inner_points[me] = xi, shape_functions(xi)[0]
+        xi, N = inner_points[me]
         inner = N @ Xe
         first = len(node_r)
         node_r += list(inner[:, 0])
         node_z += list(inner[:, 1])
         if composite:  # rigid straight run (v = 0): linear weights between its end nodes
-            t = 0.5 * (xi[1:-1] + 1.0)
+            t = 0.5 * (xi + 1.0)
             src_node += [[nodes[0], nodes[0], nodes[2]]] * len(inner)
             src_w += np.stack([1.0 - t, 0.0 * t, t], -1).tolist()
         else:

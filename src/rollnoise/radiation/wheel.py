@@ -23,6 +23,7 @@ from rollnoise.radiation.boundary import (
     surface_mask,
 )
 from rollnoise.radiation.elements import as_boundary
+from rollnoise.radiation.kernels import phi_points
 from rollnoise.radiation.solver import (
     AIR_DENSITY,
     SOUND_SPEED,
@@ -48,8 +49,10 @@ def _group_setup(key, bds, sel, fmax, rho0, c0, chief_seed):
     frequency-independent quadrature) of one boundary group, built once per process.
 
     A group's frequencies are split into several tasks for load balance; without the cache
-    every task would build the same problem again (0.3–1 s of CPU each). ``key`` = (call,
-    group): entries of an earlier call are dropped.
+    every task would build the same problem again (0.3–1 s of CPU each), and a group split
+    over several tasks is built by the calling process before the workers fork (they inherit
+    it), so no two workers build it. ``key`` = (call, group): entries of an earlier call are
+    dropped.
     """
     if key not in _GROUPS:
         for old in [k for k in _GROUPS if k[0] != key[0]]:
@@ -90,6 +93,14 @@ def _radiation_task(args):
                      f" {wall:.1f} s ({cpu:.1f} s CPU)")
     count = np.full(freqs.size, b.n_elements), np.full(freqs.size, problem.chief_r.size)
     return R, sr, sz, count[0], count[1], lines
+
+
+def _task_cost(bds, freqs, n_max: int, c0: float) -> float:
+    """Relative CPU cost of a task, for the order of the tasks: the ring kernels dominate,
+    (elements)² × φ points per frequency (:func:`~rollnoise.radiation.kernels.phi_points`)."""
+    k = 2 * np.pi * np.asarray(freqs) / c0
+    extent = 2 * float(bds["r"].max())
+    return bds.sizes["bem_element"] ** 2 * sum(phi_points(kf, extent, n_max) for kf in k)
 
 
 def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
@@ -148,30 +159,34 @@ def wheel_radiation(mesh: xr.Dataset, modes: xr.Dataset, frequencies=None, *,
     first = next(iter(groups.values()))[0]
     S_r = surface_area(first, surface_mask(first, RADIAL_TAGS))
     S_z = surface_area(first, surface_mask(first, AXIAL_TAGS))
-    tasks = []
+    tasks, shared = [], []
     call = f"{os.getpid()}-{next(_CALLS)}"
     # interleaved frequency chunks, one CHIEF set per group
     for group, (bds, idx) in enumerate(groups.values()):
         fmax = float(frequencies[idx].max())
         chunks = 1 if workers <= 1 else min(len(idx), 3 * workers)  # small tail per worker
+        setup = ((call, group), bds, sel[["boundary_shape"]])
+        if chunks > 1:
+            shared.append((*setup, fmax, rho0, c0, chief_seed))
         for w in range(chunks):
             part = idx[w::chunks]
-            tasks.append((part, ((call, group), bds, sel[["boundary_shape"]], frequencies[part],
-                                 fmax, rho0, c0, chief_seed)))
-    # largest first (cost ~ elements² per frequency) so that the last task to start is short
-    tasks.sort(key=lambda t: -len(t[0]) * t[1][1].sizes["bem_element"] ** 2)
-    if workers > 1 and len(tasks) > 1:
-        import concurrent.futures
-        import multiprocessing
+            tasks.append((part, (*setup, frequencies[part], fmax, rho0, c0, chief_seed)))
+    # largest first so that the last task to start is short
+    tasks.sort(key=lambda t: -_task_cost(t[1][1], frequencies[t[0]], int(n_values.max()), c0))
+    try:
+        if workers > 1 and len(tasks) > 1:
+            import concurrent.futures
+            import multiprocessing
 
-        ctx = multiprocessing.get_context("fork")  # no re-import of the caller's __main__
-        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
-            results = list(pool.map(_radiation_task, [t[1] for t in tasks]))
-    else:
-        try:
+            for args in shared:  # built once, inherited by the forked workers
+                _group_setup(*args)
+            ctx = multiprocessing.get_context("fork")  # no re-import of the caller's __main__
+            with concurrent.futures.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+                results = list(pool.map(_radiation_task, [t[1] for t in tasks]))
+        else:
             results = [_radiation_task(t[1]) for t in tasks]
-        finally:
-            _GROUPS.clear()  # the set-up is kept only while this call runs
+    finally:
+        _GROUPS.clear()  # the set-up is kept only while this call runs
     for (part, _), (R, sr, sz, ne, nc, lines) in zip(tasks, results, strict=True):
         resistance[:, part], sig_r[:, part], sig_z[:, part] = R, sr, sz
         n_elements[part], n_chief[part] = ne, nc
