@@ -59,6 +59,70 @@ def test_ring_kernels_equal_the_same_quadrature_written_out():
     np.testing.assert_allclose(H, h, rtol=0, atol=1e-13 * np.abs(h).max())
 
 
+def direct_element_integrals(b, x, pairs, k, n_max, n_xi=40, n_phi=800):
+    """∫_e G_n N_a r′ds′ and ∫_e H_n N_a r′ds′ (pairs, n, a) of rows x = (r, z) × elements by
+    a fine Gauss rule in ξ and in φ ∈ [0, π] applied directly to the full integrands."""
+    xi, wx = np.polynomial.legendre.leggauss(n_xi)
+    phi, wp = np.polynomial.legendre.leggauss(n_phi)
+    phi, wp = 0.5 * np.pi * (phi + 1), 0.5 * np.pi * wp
+    N = np.stack([0.5 * xi * (xi - 1), 1 - xi * xi, 0.5 * xi * (xi + 1)], -1)  # (ξ, 3)
+    dN = np.stack([xi - 0.5, -2 * xi, xi + 0.5], -1)
+    cos_n = np.cos(np.outer(phi, np.arange(n_max + 1))) * wp[:, None] / (2 * np.pi)
+    G, H = (np.empty((len(pairs), n_max + 1, 3), complex) for _ in range(2))
+    for i, (row, e) in enumerate(pairs):
+        X = np.stack([b.r[b.elements[e]], b.z[b.elements[e]]], -1)
+        (yr, yz), (tr, tz) = (N @ X).T, (dN @ X).T
+        jac = np.hypot(tr, tz)
+        nr, nz = tz / jac, -tr / jac
+        r, z = x[0][row], x[1][row]
+        R = np.sqrt(r * r + yr[:, None] ** 2 - 2 * r * yr[:, None] * np.cos(phi)
+                    + (z - yz[:, None]) ** 2)  # (ξ, φ)
+        D = nr[:, None] * (yr[:, None] - r * np.cos(phi)) + (nz * (yz - z))[:, None]
+        g = (np.exp(-1j * k * R) / R) @ cos_n  # (ξ, n)
+        h = (-(1 + 1j * k * R) * np.exp(-1j * k * R) * D / R ** 3) @ cos_n
+        weight = (wx * jac * yr)[:, None] * N  # (ξ, 3)
+        G[i], H[i] = g.T @ weight, h.T @ weight
+    return G, H
+
+
+def test_element_integrals_of_far_and_near_pairs_match_direct_quadrature():
+    """The element integrals of the regular pairs (``n_far`` = 3 Gauss points beyond 4 element
+    lengths, 4 points closer) against a 40 × 800 point rule of the full integrand, at
+    kL ≈ 0.5 (L the element length) and n ≤ 4; and the nodal assembly of the operators (far
+    grid with the other pairs set to zero, near and special pairs added) equal to the
+    element-local integrals summed onto the nodes (no pair counted twice or left out)."""
+    b = rad.boundary_from_polyline([(0.1, -0.05), (0.3, -0.05), (0.3, 0.05), (0.1, 0.05)], 0.02)
+    rows = (b.r, b.z)
+    k, n_max = 25.0, 4
+    quad = rad.element_quadrature(b, b.r, b.z, np.arange(b.n_nodes))
+    ops = rad.integral_operators(b, b.r, b.z, np.arange(b.n_nodes), k, n_max, quadrature=quad)
+    L = rad.element_lengths(b)
+    s = np.linspace(-1, 1, 201)
+    yr, yz, *_ = rad.element_points(b.coordinates(), s)
+    dist = np.min(np.hypot(b.r[:, None, None] - yr, b.z[:, None, None] - yz), -1)  # (rows, E)
+    far = list(zip(*np.nonzero(dist > 4.2 * L), strict=True))
+    near = list(zip(*np.nonzero((dist > 1.6 * L) & (dist < 3.8 * L)), strict=True))
+    assert len(far) > 1000 and len(near) > 100
+    rng = np.random.default_rng(1)
+    for chosen, tol in ((far, 1e-5), (near, 1e-6)):  # measured 5.1e-6, 3.8e-7
+        pick = [chosen[i] for i in rng.choice(len(chosen), 60, replace=False)]
+        G, H = direct_element_integrals(b, rows, pick, k, n_max)
+        m, e = np.array(pick).T
+        for bem, ref in ((ops.G[:, m, e].transpose(1, 0, 2), G),
+                         (ops.H[:, m, e].transpose(1, 0, 2), H)):
+            err = np.abs(bem - ref).max(axis=(0, 2)) / np.abs(ref).max(axis=(0, 2))
+            assert err.max() < tol, err
+    # nodal assembly with the velocity contraction against the element-local operators
+    q = np.random.default_rng(2).standard_normal((n_max + 1, 3 * b.n_elements, 2)) * 1j
+    A, Gq = rad.RadiationProblem(b, 500.0, chief_count=0).system(
+        k * 343.0 / (2 * np.pi), n_max, contract=(np.arange(n_max + 1), q))
+    A_loc, B_loc, _ = rad.RadiationProblem(b, 500.0, chief_count=0).system(
+        k * 343.0 / (2 * np.pi), n_max)
+    np.testing.assert_allclose(A, A_loc, rtol=0, atol=1e-13 * np.abs(A_loc).max())
+    Bq = np.einsum("nij,njr->nir", B_loc, q)
+    np.testing.assert_allclose(-Gq, Bq, rtol=0, atol=1e-13 * np.abs(Bq).max())
+
+
 def test_table_exponential_matches_numpy():
     """scale·e^{−ix} from the table and short Taylor series over the arguments of the wheel (kR
     up to ~200), at table nodes and half-way between them: the error is that of rounding x

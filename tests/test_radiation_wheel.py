@@ -199,10 +199,10 @@ def test_merged_rigid_bore_changes_sigma_by_less_than_half_a_percent(mesh):
 @pytest.mark.parametrize("parts", [(1, 1j), (0, 1j), (1, 0)])
 def test_contracted_operators_equal_element_local_ones(mesh, monkeypatch, parts):
     """The fast path (H assembled to nodes, G applied to q by real products of the kernel
-    planes with the real and imaginary parts of q, special pairs replacing their regular-rule
-    share) equals the element-local operators, for complex, purely imaginary (the wheel's
-    q = −ikρ0c0ψ) and real q; small row chunks make the chunks' φ point counts differ (a
-    special-pair correction computed with another φ count is off by ~1e-8 there)."""
+    planes with the real and imaginary parts of q, the far pairs' grid with the other pairs set
+    to zero in every row chunk, the 4-point and split-rule pairs added from their lists) equals
+    the element-local operators, for complex, purely imaginary (the wheel's q = −ikρ0c0ψ) and
+    real q; small row chunks make the chunks' φ point counts differ."""
     monkeypatch.setattr(rad.solver, "_ROW_CHUNK", 300_000)
     f = 3000.0
     b = rad.as_boundary(rad.boundary_from_mesh(mesh, f))

@@ -82,18 +82,14 @@ class _Operators:
 
 
 @dataclass
-class _Quadrature:
-    """Frequency-independent quadrature of collocation rows × elements (:func:`element_quadrature`).
+class _Rule:
+    """The Gauss rule of the regular pairs on a dense rows × elements grid: ``g`` points per
+    element (``gr``… (E, g), weights ``wreg`` (E, g, 3) = w |dy/dξ| r′ N_a), their static
+    kernels ``g0``, ``h0`` (rows, E, g; 0 where unused), ``nodal_weights`` (E·g, node):
+    Σ_a wreg[e, g, a] at the node of (e, a), and the pairs (rows, elements) that do not use it,
+    ``skip`` (their kernels are set to 0)."""
 
-    Regular pairs: ``n_gauss`` Gauss points per element (``gr``… (E, g), weights ``wreg``
-    (E, g, 3) = w |dy/dξ| r′ N_a) and their static kernels ``g0``, ``h0`` (rows, E, g). Special
-    pairs (``im``, ``ie``) (P,): split rule at ξ*, points ``sr``… (P, q), weights ``wsp``
-    (P, q, 3), static kernels ``g0_sp``, ``h0_sp`` (P, q). ``c_static`` (rows,) = 1 + ∫H_0^s r′ds′.
-    """
-
-    row_r: np.ndarray
-    row_z: np.ndarray
-    n_gauss: int
+    g: int
     gr: np.ndarray
     gz: np.ndarray
     gnr: np.ndarray
@@ -101,6 +97,15 @@ class _Quadrature:
     wreg: np.ndarray
     g0: np.ndarray
     h0: np.ndarray
+    nodal_weights: scipy.sparse.csr_matrix
+    skip: tuple
+
+
+@dataclass
+class _Pairs:
+    """A list of element pairs (``im``, ``ie``) (P,) with their own points ``sr``… (P, q),
+    weights ``wsp`` (P, q, 3) = w |dy/dξ| r′ N_a and static kernels ``g0``, ``h0`` (P, q)."""
+
     im: np.ndarray
     ie: np.ndarray
     sr: np.ndarray
@@ -108,71 +113,111 @@ class _Quadrature:
     snr: np.ndarray
     snz: np.ndarray
     wsp: np.ndarray
-    g0_sp: np.ndarray
-    h0_sp: np.ndarray
-    c_static: np.ndarray
-    nodal_weights: scipy.sparse.csr_matrix  # (E·g, node): Σ_a wreg[e, g, a] at node of (e, a)
+    g0: np.ndarray
+    h0: np.ndarray
 
 
-def element_quadrature(boundary: Boundary, row_r, row_z, row_node, *, n_gauss: int = 4,
-                       n_side: int = 16, near_factor: float = 1.5) -> _Quadrature:
-    """Quadrature points, weights, static kernels and C_static of rows × elements (no k).
+@dataclass
+class _Quadrature:
+    """Frequency-independent quadrature of collocation rows × elements (:func:`element_quadrature`).
 
-    Rows on an element use the split rule at their local node (log singularity), rows closer than
-    ``near_factor`` element lengths at the nearest point; all other pairs ``n_gauss`` Gauss points.
+    ``dense``: the :class:`_Rule` of the far pairs (all regular pairs if there is no far rule);
+    ``pairs``: the :class:`_Pairs` of the other regular pairs (``n_gauss`` points) and of the
+    special pairs (split rule at ξ*). ``c_static`` (rows,) = 1 + ∫H_0^s r′ds′.
     """
+
+    row_r: np.ndarray
+    row_z: np.ndarray
+    dense: _Rule
+    pairs: tuple
+    c_static: np.ndarray
+
+
+def _gauss_rule(boundary: Boundary, row_r, row_z, n_gauss: int, use) -> _Rule:
+    """The :class:`_Rule` of ``n_gauss`` points per element for the pairs ``use`` (rows, E)."""
     X = boundary.coordinates()
     E = boundary.n_elements
-    lengths = element_lengths(boundary)
     xg, wg = gauss_legendre(n_gauss)
     gr, gz, gj, gnr, gnz, gN = element_points(X, xg)  # (E, g)
     wreg = (wg * gj * gr)[..., None] * gN  # (E, g, 3)
-    g0, h0 = static_ring_kernels(row_r[:, None, None], row_z[:, None, None], gr, gz, gnr, gnz)
-    cstat = 1.0 + np.einsum("meq,eq->m", h0, wreg.sum(-1))
+    g0, h0 = (np.zeros((row_r.size, E, n_gauss)) for _ in range(2))
+    i, e = np.nonzero(use)  # only there: a pair left out may have a point on its row (ρ = 0)
+    g0[i, e], h0[i, e] = static_ring_kernels(row_r[i, None], row_z[i, None], gr[e], gz[e],
+                                             gnr[e], gnz[e])
+    cols = boundary.elements[:, None, :].repeat(n_gauss, 1)  # (E, g, 3)
+    nodal = scipy.sparse.csr_matrix(
+        (wreg.ravel(), (np.repeat(np.arange(E * n_gauss), 3), cols.ravel())),
+        shape=(E * n_gauss, boundary.n_nodes))  # duplicates (none here) would be summed
+    return _Rule(n_gauss, gr, gz, gnr, gnz, wreg, g0, h0, nodal, np.nonzero(~use))
 
-    # special pairs: singular (row node on the element) and near-singular
+
+def _pair_points(boundary: Boundary, row_r, row_z, im, ie, xi, w) -> _Pairs:
+    """:class:`_Pairs` of rows ``im`` × elements ``ie`` with the points ξ (P, q), weights w."""
+    sr, sz, sj, snr, snz, sN = element_points(boundary.coordinates()[ie], xi)
+    wsp = (w * sj * sr)[..., None] * sN  # (P, q, 3)
+    g0, h0 = static_ring_kernels(row_r[im, None], row_z[im, None], sr, sz, snr, snz)
+    return _Pairs(im, ie, sr, sz, snr, snz, wsp, g0, h0)
+
+
+def element_quadrature(boundary: Boundary, row_r, row_z, row_node, *, n_gauss: int = 4,
+                       n_side: int = 16, near_factor: float = 1.5, n_far: int | None = 3,
+                       far_factor: float = 4.0) -> _Quadrature:
+    """Quadrature points, weights, static kernels and C_static of rows × elements (no k).
+
+    Rows on an element use the split rule at their local node (log singularity), rows closer than
+    ``near_factor`` element lengths at the nearest point; the other pairs ``n_gauss`` Gauss
+    points, or ``n_far`` where the row is farther than ``far_factor`` element lengths from the
+    element (docs/bem.md; ``n_far`` None: ``n_gauss`` for all).
+    """
+    if n_far and far_factor <= near_factor:
+        raise ValueError("element_quadrature: far_factor must exceed near_factor")
+    X = boundary.coordinates()
+    lengths = element_lengths(boundary)
     xi_star, dist = _nearest_xi(X, row_r, row_z)
     on_elem = (row_node[:, None, None] >= 0) & (boundary.elements[None] == row_node[:, None, None])
     singular = on_elem.any(-1)
     local = np.argmax(on_elem, axis=-1)
     xi_star = np.where(singular, np.array([-1.0, 0.0, 1.0])[local], xi_star)
     special = singular | (dist < near_factor * lengths[None])
+    far = (dist > far_factor * lengths[None]) if n_far else ~special
+    dense = _gauss_rule(boundary, row_r, row_z, n_far or n_gauss, far)
+    im, ie = np.nonzero(~far & ~special)
+    xg, wg = gauss_legendre(n_gauss)
+    near = _pair_points(boundary, row_r, row_z, im, ie, np.broadcast_to(xg, (im.size, n_gauss)),
+                        np.broadcast_to(wg, (im.size, n_gauss)))
     im, ie = np.nonzero(special)
     xi, w = _special_rule(xi_star[im, ie], n_side)  # (P, q)
-    sr, sz, sj, snr, snz, sN = element_points(X[ie], xi)
-    wsp = (w * sj * sr)[..., None] * sN  # (P, q, 3)
-    g0_sp, h0_sp = static_ring_kernels(row_r[im, None], row_z[im, None], sr, sz, snr, snz)
-    c_new = np.einsum("pq,pq->p", h0_sp, wsp.sum(-1))
-    c_old = np.einsum("pq,pq->p", h0[im, ie], wreg[ie].sum(-1))
-    np.add.at(cstat, im, c_new - c_old)  # replace their regular-rule share of C_static
-    cols = boundary.elements[:, None, :].repeat(n_gauss, 1)  # (E, g, 3)
-    nodal = scipy.sparse.csr_matrix(
-        (wreg.ravel(), (np.repeat(np.arange(E * n_gauss), 3), cols.ravel())),
-        shape=(E * n_gauss, boundary.n_nodes))  # duplicates (none here) would be summed
-    return _Quadrature(row_r, row_z, n_gauss, gr, gz, gnr, gnz, wreg, g0, h0, im, ie, sr, sz,
-                       snr, snz, wsp, g0_sp, h0_sp, cstat, nodal)
+    pairs = (near, _pair_points(boundary, row_r, row_z, im, ie, xi, w))
+    cstat = 1.0 + np.einsum("meq,eq->m", dense.h0, dense.wreg.sum(-1))
+    for pr in pairs:
+        cstat += np.bincount(pr.im, np.einsum("pq,pq->p", pr.h0, pr.wsp.sum(-1)), row_r.size)
+    return _Quadrature(row_r, row_z, dense, pairs, cstat)
 
 
 def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_max: int, *,
                        n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
+                       n_far: int | None = 3, far_factor: float = 4.0,
                        n_phi: int | None = None, contract=None,
                        quadrature: _Quadrature | None = None) -> _Operators:
     """Element integrals ∫_e H_n N_a r′ds′, ∫_e G_n N_a r′ds′ for rows (ring points) × elements.
 
     ``row_node`` (rows,) is the boundary node index of each row (−1 for interior CHIEF rings):
     rows on an element use the split rule at their local node (log singularity); rows closer than
-    ``near_factor`` element lengths use it at the nearest point; all other pairs ``n_gauss``
-    Gauss points. Also returns C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature.
-    ``quadrature`` (from :func:`element_quadrature` for the same rows and options) skips the
-    frequency-independent part.
+    ``near_factor`` element lengths use it at the nearest point; the other pairs ``n_gauss``
+    Gauss points, ``n_far`` beyond ``far_factor`` element lengths. Also returns
+    C_static = 1 + ∫_Γ H_0^s r′ds′ with the same quadrature. ``quadrature`` (from
+    :func:`element_quadrature` for the same rows and options) skips the frequency-independent
+    part.
 
     ``contract = (orders (K,), q (K, element·3, rhs))`` saves memory and time: H is then
     assembled to nodes, H (N+1, rows, node), and G is returned applied to q, G (K, rows, rhs)
     with G[k] = ∫G_{orders[k]} q_k; neither element-local array is stored.
     """
     quad = quadrature or element_quadrature(boundary, row_r, row_z, row_node, n_gauss=n_gauss,
-                                            n_side=n_side, near_factor=near_factor)
-    g = quad.n_gauss
+                                            n_side=n_side, near_factor=near_factor,
+                                            n_far=n_far, far_factor=far_factor)
+    dense = quad.dense
+    g = dense.g
     E = boundary.n_elements
     M = row_r.size
     N1 = n_max + 1
@@ -186,13 +231,10 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
         orders = np.asarray(orders)
         K, rhs = len(orders), qv.shape[-1]
         all_orders = np.array_equal(orders, np.arange(N1))
-        Wq = _weighted_velocity(quad.wreg, qv)
+        Wq = _weighted_velocity(dense.wreg, qv)
         Hloc = np.zeros((N1, M, boundary.n_nodes), complex)  # nodal H
         Gloc = np.zeros((K, M, rhs), complex)  # G applied to q
-    im, ie = quad.im, quad.ie
-    P = im.size
-    reg_G = np.empty((N1, 2, P, g))  # regular-rule kernels of the special pairs (planes)
-    reg_H = np.empty((N1, 2, P, g))
+    skip_m, skip_e = dense.skip
     order = np.argsort(row_r)
     rank = np.empty(M, int)
     rank[order] = np.arange(M)
@@ -206,41 +248,43 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
         s = order[a:a + rows_per_chunk]
         m = s.size
         shape = (m, E, g)
-        G, H = _ring_kernels_nt(
-            np.broadcast_to(row_r[s, None, None], shape).ravel(),
-            np.broadcast_to(row_z[s, None, None], shape).ravel(),
-            np.broadcast_to(quad.gr, shape).ravel(), np.broadcast_to(quad.gz, shape).ravel(),
-            np.broadcast_to(quad.gnr, shape).ravel(), np.broadcast_to(quad.gnz, shape).ravel(),
-            k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max),
-            quad.g0[s].ravel(), quad.h0[s].ravel(),
-            out=(buf_G[:, :, :m * E * g], buf_H[:, :m * E * g].transpose(0, 2, 1)))
+        with np.errstate(divide="ignore", invalid="ignore"):  # skipped pairs may have ρ = 0
+            G, H = _ring_kernels_nt(
+                np.broadcast_to(row_r[s, None, None], shape).ravel(),
+                np.broadcast_to(row_z[s, None, None], shape).ravel(),
+                np.broadcast_to(dense.gr, shape).ravel(), np.broadcast_to(dense.gz, shape).ravel(),
+                np.broadcast_to(dense.gnr, shape).ravel(),
+                np.broadcast_to(dense.gnz, shape).ravel(),
+                k, n_max, n_phi or phi_points(k, 2 * row_r[s].max(), n_max),
+                dense.g0[s].ravel(), dense.h0[s].ravel(),
+                out=(buf_G[:, :, :m * E * g], buf_H[:, :m * E * g].transpose(0, 2, 1)))
         G, H = G.reshape(N1, 2, m, E, g), H.reshape(N1, 2, m, E, g)
-        here = np.flatnonzero((rank[im] >= a) & (rank[im] < a + m))
-        reg_G[:, :, here] = G[:, :, rank[im[here]] - a, ie[here]]
-        reg_H[:, :, here] = H[:, :, rank[im[here]] - a, ie[here]]
+        here = np.flatnonzero((rank[skip_m] >= a) & (rank[skip_m] < a + m))
+        G[:, :, rank[skip_m[here]] - a, skip_e[here]] = 0.0  # pairs of the other rules
+        H[:, :, rank[skip_m[here]] - a, skip_e[here]] = 0.0
         if contract is None:
-            Hloc[:, s] = np.einsum("nmeg,ega->nmea", planes_to_complex(H), quad.wreg)
-            Gloc[:, s] = np.einsum("nmeg,ega->nmea", planes_to_complex(G), quad.wreg)
+            Hloc[:, s] = np.einsum("nmeg,ega->nmea", planes_to_complex(H), dense.wreg)
+            Gloc[:, s] = np.einsum("nmeg,ega->nmea", planes_to_complex(G), dense.wreg)
         else:
             Hc = buf_H[:, :m * E * g].view(complex).reshape(N1 * m, E * g)
-            Hloc[:, s] = (Hc @ quad.nodal_weights).reshape(N1, m, -1)
+            Hloc[:, s] = (Hc @ dense.nodal_weights).reshape(N1, m, -1)
             Gk = G.reshape(N1, 2 * m, E * g)  # rows of Re G, then of Im G
             Gloc[:, s] = _apply_planes(Gk if all_orders else Gk[orders], Wq, rhs)
 
-    if P:  # special pairs: singular (row node on the element) and near-singular
-        q = quad.sr.shape[1]
+    for pairs in quad.pairs:  # near regular pairs, then singular and near-singular ones
+        im, ie = pairs.im, pairs.ie
+        P, q = pairs.sr.shape
+        if P == 0:
+            continue
         G, H = _ring_kernels_nt(
-            np.repeat(row_r[im], q), np.repeat(row_z[im], q), quad.sr.ravel(), quad.sz.ravel(),
-            quad.snr.ravel(), quad.snz.ravel(), k, n_max, n_phi_max, quad.g0_sp.ravel(),
-            quad.h0_sp.ravel())
-        H_sp = _weight_points(H.reshape(N1, 2, P, q), quad.wsp)
-        G_sp = _weight_points(G.reshape(N1, 2, P, q), quad.wsp)
+            np.repeat(row_r[im], q), np.repeat(row_z[im], q), pairs.sr.ravel(),
+            pairs.sz.ravel(), pairs.snr.ravel(), pairs.snz.ravel(), k, n_max, n_phi_max,
+            pairs.g0.ravel(), pairs.h0.ravel())
+        H_sp = _weight_points(H.reshape(N1, 2, P, q), pairs.wsp)
+        G_sp = _weight_points(G.reshape(N1, 2, P, q), pairs.wsp)
         if contract is None:
             Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
-        else:  # replace the regular-rule contribution of these pairs
-            H_sp -= _weight_points(reg_H, quad.wreg[ie])
-            G_sp -= _weight_points(reg_G, quad.wreg[ie])
-            # as sparse (rows × nodes) and (rows × element·3) matrices: duplicates are summed
+        else:  # as sparse (rows × nodes) and (rows × element·3) matrices: duplicates are summed
             nodes = boundary.elements[ie].ravel()
             local = (3 * ie[:, None] + np.arange(3)).ravel()
             rows = np.repeat(im, 3)
@@ -447,10 +491,12 @@ class RadiationProblem:
 
     def __init__(self, boundary: Boundary, frequency_max: float, *, rho0: float = AIR_DENSITY,
                  c0: float = SOUND_SPEED, chief_count: int | None = None, chief_seed: int = 0,
-                 n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5):
+                 n_gauss: int = 4, n_side: int = 16, near_factor: float = 1.5,
+                 n_far: int | None = 3, far_factor: float = 4.0):
         self.boundary = boundary
         self.rho0, self.c0 = rho0, c0
-        self.opts = dict(n_gauss=n_gauss, n_side=n_side, near_factor=near_factor)
+        self.opts = dict(n_gauss=n_gauss, n_side=n_side, near_factor=near_factor, n_far=n_far,
+                         far_factor=far_factor)
         if chief_count is None:
             chief_count = default_chief_count(boundary, frequency_max, c0)
         cr, cz = chief_points(boundary, chief_count, seed=chief_seed) if chief_count else (
