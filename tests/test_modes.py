@@ -218,3 +218,17 @@ def test_kronecker_projections_equal_the_assembled_ones(setup):
     perturbed["M"] = mats["M"] * (1 + 1e-9 * (np.arange(mats["M"].size) % 3 == 1))
     assert not modes.StoredMatrices(mesh, perturbed).kronecker
 
+
+def test_kronecker_path_takes_a_harmonic_without_modes(setup):
+    """A harmonic with no mode below fmax (no columns) gives empty products and
+    projections of the right shapes, as the assembled path does."""
+    mesh, mats, _ = setup
+    stored = modes.StoredMatrices(mesh, mats)
+    n_dof = int(mats.attrs["n_dof"])
+    empty = np.zeros((n_dof, 0))
+    products = modes.node_products(stored.node_mass, empty)
+    assert modes.kronecker_product(products, np.eye(3)).shape == (n_dof, 0)
+    assert modes.kronecker_projection(products, fe.J_ROTATION, empty).shape == (0, 0)
+    parts = modes.project_harmonic(mesh, mats, 3, empty, stored)
+    assert parts["gyroscopic"].shape == (0, 0) and parts["point_shape"].shape[0] == 0
+

@@ -814,8 +814,8 @@ def band_results(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contac
     ∫⟨v²⟩dx driven by the contact forces; a third column (|T|²/d times the vertical one,
     :func:`rollnoise.rail.sleeper_transmissibility`) adds the sleepers' summed ⟨v²⟩;
     ``outputs``: :func:`mobility_outputs` of ``mob`` and ``modes`` if already formed. Returns
-    (model, band[, n, component | point | direction]) variables,
-    module doc.
+    the :class:`BandResults` (model, band[, n, component | point | direction]) of the module
+    doc; :func:`results_dataset` makes them the response dataset.
     """
     quad = (frequency if isinstance(frequency, quadrature.Quadrature)
             else quadrature.uniform_grid_quadrature(frequency))

@@ -107,10 +107,11 @@ def kronecker_product(products: list[np.ndarray], block: np.ndarray) -> np.ndarr
     """(m ⊗ C) φ (dof, mode) from the :func:`node_products` m φ_c: row c of node i is
     Σ_d C_cd (m φ_d)_i. With one entry ±1 per row of C (I, J, E) this is the CSR product of
     the assembled m ⊗ C to the last bit (the same sums; the zeros of the pattern add 0)."""
-    out = np.zeros((products[0].shape[0], 3, products[0].shape[1]))
+    nodes, modes = products[0].shape
+    out = np.zeros((nodes, 3, modes))
     for c, d in zip(*np.nonzero(block), strict=True):
         out[:, c] += block[c, d] * products[d]
-    return out.reshape(-1, products[0].shape[1])
+    return out.reshape(3 * nodes, modes)                 # explicit: a harmonic may hold no mode
 
 
 def kronecker_projection(products: list[np.ndarray], block: np.ndarray,
