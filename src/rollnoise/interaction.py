@@ -1132,11 +1132,11 @@ def _contact_terms(mob: xr.Dataset, model: str):
     """Poles λ_k (pole,) and contact residues C_k (pole, 2, 2) of every signed n below fmax,
     with the wheel's contact mobility Y_w(s) = s Σ_k C_k/(s − λ_k) + M/s (M the rigid-body
     inverse mass)."""
-    index = list(mob["model"].values).index(model)
-    poles = mob["poles"].transpose("model", "n", "pole").values[index]
-    residues = mob["contact_residue"].transpose("model", "n", "pole", ...).values[index]
+    signed = mob["n"].values
+    poles = model_rows(mob, "poles", model, signed)
+    residues = model_rows(mob, "contact_residue", model, signed)
     if "pole_count" in mob:
-        count = mob["pole_count"].transpose("model", "n").values[index]
+        count = model_rows(mob, "pole_count", model, signed)
         keep = np.arange(poles.shape[-1]) < count[:, None]
     else:
         keep = np.ones(poles.shape, bool)

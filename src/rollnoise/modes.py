@@ -45,9 +45,9 @@ def _shift_invert(A):
 
 class StoredMatrices:
     """The n-independent parts of every harmonic: the stored matrices as CSR on their shared
-    pattern, its :class:`CouplingSplit`, the node mass matrix m (M = m ⊗ I, G = m ⊗ J,
-    B = m ⊗ E when assembled so: ``kronecker``), the surface operators and the nodal-circle
-    path.
+    pattern, its :class:`CouplingSplit` and, with a mesh (for the projections), the node mass
+    matrix m (M = m ⊗ I, G = m ⊗ J, B = m ⊗ E when assembled so: ``kronecker``), the surface
+    operators and the nodal-circle path.
 
     Built once per modal basis (before the workers fork), so a harmonic only combines values:
     the real tilde stiffness S^H K(n) S with K(n) = K0 + in K1 − n² K2 is, entry by entry,
@@ -62,11 +62,11 @@ class StoredMatrices:
         self.split = coupling_split(self.csr["K0"])
         if not all(self.split.matches(A) for A in self.csr.values()):
             raise ValueError("StoredMatrices: the stored matrices do not share one pattern")
-        self.node_mass = self.csr["M"][0::3, 0::3].tocsr()
-        self.blocks = {"M": np.eye(3), "G": fe.J_ROTATION, "B": fe.E_PROJECTION}
-        self.kronecker = all(_equal(sp.kron(self.node_mass, block, format="csr"),
-                                    self.csr[name]) for name, block in self.blocks.items())
-        if mesh is not None:
+        if mesh is not None:             # the projections' parts (reduced_system needs none)
+            self.node_mass = self.csr["M"][0::3, 0::3].tocsr()
+            self.blocks = {"M": np.eye(3), "G": fe.J_ROTATION, "B": fe.E_PROJECTION}
+            self.kronecker = all(_equal(sp.kron(self.node_mass, block, format="csr"),
+                                        self.csr[name]) for name, block in self.blocks.items())
             n_dof = int(mats.attrs["n_dof"])
             self.surfaces = {name: surface_operator(mesh, tags, n_dof) for name, tags in
                              (("surface_gram_radial", RADIAL_TAGS),
