@@ -8,8 +8,15 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
-from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+
+
+def _polyline(segments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """x, y of polylines (segment, point, 2) joined into one line broken by NaN: one path
+    to draw instead of a path per segment (thousands of boundary edges per axes)."""
+    gap = np.full((segments.shape[0], 1, 2), np.nan)
+    joined = np.concatenate([segments, gap], axis=1).reshape(-1, 2)
+    return joined[:, 0], joined[:, 1]
 
 
 def plot_mode_shapes(mesh: xr.Dataset, modes: xr.Dataset, harmonics=(0, 1, 2, 3, 5),
@@ -50,9 +57,8 @@ def plot_mode_shapes(mesh: xr.Dataset, modes: xr.Dataset, harmonics=(0, 1, 2, 3,
             u = sel["boundary_shape"].values[:, :, m][position[seg]]  # (edge, 3, component)
             k = scale * size / (np.abs(u).max() or 1.0)
             moved = rest + k * u[..., [2, 0]]
-            ax.add_collection(LineCollection(rest, colors="0.75", linewidths=0.6))
-            ax.add_collection(LineCollection(moved, colors="C0", linewidths=1.0))
-            ax.autoscale_view()
+            ax.plot(*_polyline(rest), color="0.75", linewidth=0.6)
+            ax.plot(*_polyline(moved), color="C0", linewidth=1.0)
             label = str(sel["label"].values[m])
             circles = int(sel["nodal_circles"].values[m])
             extra = f", {circles} circles" if label == "axial" and circles >= 0 else ""
