@@ -16,7 +16,7 @@ import scipy.optimize
 import scipy.special as sp
 import yaml
 
-from rollnoise import datasets
+from rollnoise import datasets, rail_profile
 from rollnoise import rail_radiation as rr
 from rollnoise.config import ConfigError, check_config_files, validate_config
 
@@ -198,7 +198,7 @@ def test_rail_radiation_free_term_at_corners_and_inside():
 # --------------------------------------------------------------------------- the rail
 @pytest.fixture(scope="module")
 def rail():
-    return rr.read_profile(PROFILE)
+    return rail_profile.read_profile(PROFILE)
 
 
 def test_rail_radiation_default_profile_has_the_60e1_dimensions(rail):
@@ -212,8 +212,8 @@ def test_rail_radiation_default_profile_has_the_60e1_dimensions(rail):
     assert y[head].max() - y[head].min() == pytest.approx(0.072, abs=1e-6)
     web = (z > 0.03) & (z < 0.125)
     assert y[web].max() - y[web].min() == pytest.approx(0.0165, abs=1e-6)
-    assert rr.signed_area(v) == pytest.approx(7.670e-3, rel=0.005)
-    assert set(tags) == set(rr.PROFILE_TAGS)
+    assert rail_profile.signed_area(v) == pytest.approx(7.670e-3, rel=0.005)
+    assert set(tags) == set(rail_profile.PROFILE_TAGS)
 
 
 def test_rail_radiation_rail_tends_to_one_at_high_frequency(rail):
@@ -322,12 +322,12 @@ def test_rail_radiation_underside_held_still_is_not_a_dipole(rail):
     at low frequency; the radiating width loses the underside's 0.15 m."""
     v, tags = rail
     f = np.array([10.0, 20.0])
-    some = [t for t in rr.PROFILE_TAGS if t != "foot_underside"]
+    some = [t for t in rail_profile.PROFILE_TAGS if t != "foot_underside"]
     sigma, _, _ = rr.efficiency_tables(v, tags, f, [0.0], radiating_tags=some)
     slope = np.log(sigma[0, 0, 1, 0] / sigma[0, 0, 0, 0]) / np.log(2.0)
     assert abs(slope - 1.0) < 0.1, slope
     section = rr.section_from_polygon(v, tags, 0.01)
-    full = rr.radiating_width(section, section.mask(rr.PROFILE_TAGS), "vertical")
+    full = rr.radiating_width(section, section.mask(rail_profile.PROFILE_TAGS), "vertical")
     part = rr.radiating_width(section, section.mask(some), "vertical")
     assert full - part == pytest.approx(0.150, rel=1e-9)
 
@@ -359,14 +359,14 @@ def _write(tmp_path, text, name="rail.csv"):
 def test_rail_radiation_bad_profiles_are_refused_naming_the_file(tmp_path, text, match):
     path = _write(tmp_path, text)
     with pytest.raises(ConfigError, match=match) as info:
-        rr.read_profile(path)
+        rail_profile.read_profile(path)
     assert str(path) in str(info.value)
 
 
 def test_rail_radiation_clockwise_profile_is_reversed_with_its_tags(tmp_path):
     path = _write(tmp_path, "y_m,z_m,tag\n0,0,left\n0,1,top\n1,1,right\n1,0,bottom\n")
-    v, tags = rr.read_profile(path)
-    assert rr.signed_area(v) == pytest.approx(1.0)
+    v, tags = rail_profile.read_profile(path)
+    assert rail_profile.signed_area(v) == pytest.approx(1.0)
     edges = {t: (tuple(a), tuple(b)) for a, b, t in zip(v, np.roll(v, -1, 0), tags,
                                                          strict=True)}
     assert set(edges["left"]) == {(0.0, 0.0), (0.0, 1.0)}
@@ -379,20 +379,20 @@ def _config():
 
 def test_rail_radiation_config_checks_name_key_and_allowed_values(tmp_path):
     conf = _config()
-    rr.check_rail_radiation(conf, "config/config.yaml")              # the default is valid
+    rail_profile.check_rail_radiation(conf, "config/config.yaml")   # the default is valid
     bad_tag = copy.deepcopy(conf)
     bad_tag["rail_radiation"]["radiating_tags"] = ["head", "crown"]
     with pytest.raises(ConfigError, match=r"radiating_tags\[1\] = 'crown'.*"
                                           r"allowed: foot_underside, foot, web, head"):
-        rr.check_rail_radiation(bad_tag, "x.yaml")
+        rail_profile.check_rail_radiation(bad_tag, "x.yaml")
     sonic = copy.deepcopy(conf)
     sonic["rail_radiation"]["wavenumber_ratios"] = [0.0, 1.0]
     with pytest.raises(ConfigError, match=r"wavenumber_ratios\[1\] = 1.0 is not allowed"):
-        rr.check_rail_radiation(sonic, "x.yaml")
+        rail_profile.check_rail_radiation(sonic, "x.yaml")
     bad_file = copy.deepcopy(conf)
     bad_file["rail_radiation"]["profile"] = str(_write(tmp_path, "y_m,z_m,tag\n0,0,a\n"))
     with pytest.raises(ConfigError, match="rail_radiation.profile: .*at least 3 vertices"):
-        rr.check_rail_radiation(bad_file, "x.yaml")
+        rail_profile.check_rail_radiation(bad_file, "x.yaml")
 
 
 def test_rail_radiation_missing_profile_file_stops_at_parse_time(tmp_path):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from rollnoise import studies
+from rollnoise import studies, study_tables
 from rollnoise.config import ConfigError
 from workflow_helpers import ROOT, TINY, dry_run, snakemake
 
@@ -184,7 +184,7 @@ def test_compare_swl_keeps_model_and_speed():
 
     lwa = xr.DataArray(np.array([[90.0, 95.0], [91.0, 96.0]]), dims=("model", "speed_kmh"),
                        coords={"model": ["eulerian", "nonrotating"], "speed_kmh": [100., 200.]})
-    table = studies.compare_swl({("soft", "w"): xr.Dataset({"lwa": lwa}),
+    table = study_tables.compare_swl({("soft", "w"): xr.Dataset({"lwa": lwa}),
                                  ("stiff", "w"): xr.Dataset({"lwa": lwa + 1})})
     assert list(table.columns) == ["variant", "wheel", "model", "speed_kmh", "lwa_db"]
     row = table[(table.variant == "stiff") & (table.model == "nonrotating")
@@ -203,7 +203,7 @@ def test_compare_swl_adds_the_total_sources():
                        dims=("wheel", "model", "speed_kmh", "source"),
                        coords={"wheel": ["w"], "model": lwa["model"],
                                "speed_kmh": lwa["speed_kmh"], "source": sources})
-    table = studies.compare_swl({("soft", "w"): xr.Dataset({"lwa": lwa}),
+    table = study_tables.compare_swl({("soft", "w"): xr.Dataset({"lwa": lwa}),
                                  ("stiff", "w"): xr.Dataset({"lwa": lwa + 1})}, "soft",
                                 {"soft": xr.Dataset({"lwa": tot}),
                                  "stiff": xr.Dataset({"lwa": tot + 2})})

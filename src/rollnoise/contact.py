@@ -10,11 +10,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from rollnoise.config import ConfigError
+
+if TYPE_CHECKING:  # xarray is imported where a dataset is built (the Snakefile imports the
+    import xarray as xr  # config checks of this module)
 
 
 @dataclass(frozen=True)
@@ -190,6 +193,8 @@ def contact_mobilities(frequency, params: Mapping, material: Mapping,
     does not depend on the study's speeds: adding a speed changes nothing upstream of that speed's
     response. :func:`contact_mobility_from_dataset` assembles the 2×2 matrix at a speed.
     """
+    import xarray as xr
+
     check_contact(params, source)
     hertz = wheel_rail_hertz(params, material)
     k_v = hertz.stiffness

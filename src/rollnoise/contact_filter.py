@@ -28,13 +28,16 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from rollnoise import bands, dprs, roughness
 from rollnoise.config import ConfigError
 from rollnoise.contact import HertzContact, check_contact, wheel_rail_hertz
+
+if TYPE_CHECKING:  # xarray is imported where a dataset is built (the Snakefile imports the
+    import xarray as xr  # config checks of this module)
 
 METHODS = ("dprs_2d", "dprs_linear", "analytic", "table")
 LINEAR_CORRELATIONS = ("fully_correlated", "isotropic")
@@ -323,6 +326,8 @@ def contact_filter_dataset(params: Mapping, material: Mapping, roughness_ds: xr.
     (the filter is nonlinear: it depends on the roughness amplitude) come from ``roughness_ds``.
     ``filter_db`` is the configured method, the one the response stage applies.
     """
+    import xarray as xr
+
     check_contact(params, source)
     check_contact_filter(params, source, root)
     hertz = wheel_rail_hertz(params, material)

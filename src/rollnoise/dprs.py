@@ -27,9 +27,11 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
 from rollnoise.workers import fork_map
+
+# scipy.ndimage is imported by the functions that use it: the Snakefile loads this module with
+# the contact filter's config checks, before any job
 
 # ------------------------------------------------------------------------------ spring bed
 
@@ -177,6 +179,8 @@ def height_range(field: np.ndarray, bed: WinklerBed, line_offset: int) -> float:
     """Largest range max r − min r of the roughness under the bed at any wheel position (m),
     over the bed's bounding rectangle (a superset of its springs, so never too small)."""
     nx, ny = int(np.abs(bed.ix).max()), int(np.abs(bed.iy).max())
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d
+
     rows = field[:, line_offset - ny:line_offset + ny + 1]
     top = maximum_filter1d(rows.max(axis=1), 2 * nx + 1, mode="wrap")
     bottom = minimum_filter1d(rows.min(axis=1), 2 * nx + 1, mode="wrap")
@@ -312,6 +316,8 @@ def nominal_mean(field: np.ndarray, bed: WinklerBed, line_offset: int) -> np.nda
 def window_maximum(field: np.ndarray, line_offset: int, spacing: float, a: float, b: float,
                    extent: float) -> np.ndarray:
     """max r over the rectangle |x − x_n| ≤ extent·a, |y| ≤ extent·b at every position."""
+    from scipy.ndimage import maximum_filter1d
+
     ny = int(np.floor(extent * b / spacing))
     nx = int(np.floor(extent * a / spacing))
     rows = field[:, line_offset - ny:line_offset + ny + 1].max(axis=1)

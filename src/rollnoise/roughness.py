@@ -16,12 +16,15 @@ import csv
 import os
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from rollnoise import bands
 from rollnoise.config import ConfigError
+
+if TYPE_CHECKING:  # xarray is imported where a dataset is built (the Snakefile imports the
+    import xarray as xr  # config checks of this module)
 
 REFERENCE_ROUGHNESS = 1e-6  # m
 EXTRAPOLATIONS = ("constant", "slope", "none")
@@ -232,6 +235,8 @@ def roughness_spectrum(params: Mapping, source: str = "config") -> xr.Dataset:
     wheel + rail roughness, or a CSV ``file``) and, if given, a second spectrum ``wheel_file``
     are added energetically.
     """
+    import xarray as xr
+
     wl = wavelength_bands(params)
     main = _spectrum(params["spectrum"], params.get("file"), params, wl["centre"], source,
                      "roughness.file")

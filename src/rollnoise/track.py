@@ -18,11 +18,14 @@ that of an EI-only loss (:func:`wave_decay_rate`; the EN 15461 decay rate
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from rollnoise.config import ConfigError
+
+if TYPE_CHECKING:  # xarray is imported where a dataset is built (the Snakefile imports the
+    import xarray as xr  # config checks of this module)
 
 DIRECTIONS = ("vertical", "lateral")
 COMMON_KEYS = ("support_spacing", "sleeper_mass", "rail_mass_per_length", "rail_shear_stiffness",
@@ -176,6 +179,8 @@ def cross_mobility(vertical, lateral, factor):
 
 def rail_mobility(frequency, params: Mapping, source: str = "config") -> xr.Dataset:
     """Rail point mobilities (vertical, lateral, cross; complex, m/(N s)) versus frequency."""
+    import xarray as xr
+
     check_track(params, source)
     frequency = np.asarray(frequency, dtype=float)
     vertical = rail_point_mobility(frequency, params, "vertical")
@@ -239,6 +244,8 @@ def track_dataset(frequency, params: Mapping, contact_params: Mapping, material:
     (:func:`rollnoise.contact.contact_mobility_from_dataset`). Nothing depends on train speed.
     The same mobilities on ``frequency_plot`` (log-spaced) carry the suffix ``_plot``.
     """
+    import xarray as xr
+
     from rollnoise import contact
 
     rail = rail_mobility(frequency, params, source)

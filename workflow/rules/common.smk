@@ -6,7 +6,7 @@ from rollnoise.codedeps import script_files
 from rollnoise.config import (check_config, own_radiation, radiation_wheel,
                               rigid_body_mesh_wheel)
 from rollnoise.slices import SLICES
-from rollnoise.rail_radiation import check_rail_radiation
+from rollnoise.rail_profile import check_rail_radiation
 from rollnoise.stage_checks import check_track_stage_config
 
 SRC = "src/rollnoise"
