@@ -184,6 +184,48 @@ def test_hermitian_projection_equals_the_complex_product():
     assert len(modes._SPLITS) >= 3
 
 
+def test_projection_skips_only_the_zero_blocks(setup):
+    """φ_n^H K(n) φ_n of the assembled K(n) = K0 + in K1 − n² K2, whose real part vanishes on
+    the cross entries and imaginary part on the same entries (the blocks the projection skips),
+    equals (S φ̃)^H K(n) (S φ̃) in complex arithmetic; a block with a single nonzero is kept."""
+    _, mats, _ = setup
+    phi = np.random.default_rng(5).standard_normal((int(mats.attrs["n_dof"]), 5))
+    s = np.ones(phi.shape[0], complex)
+    s[1::3] = 1j
+    physical = s[:, None] * phi
+    K = fe.stiffness(mats, 2, form="physical", constrained=False).tocsr()
+    split = modes.coupling_split(K)
+    assert not K.data.real[split.cross].any() and not K.data.imag[split.same].any()
+    lone = K.copy()
+    lone.data = lone.data.real.copy()
+    lone.data[split.cross[7]] = 1e6              # one nonzero in an otherwise zero block
+    for A in (K, lone):
+        expected = physical.conj().T @ (A @ physical)
+        np.testing.assert_allclose(modes.hermitian_projection(A, phi), expected, rtol=0,
+                                   atol=1e-13 * np.abs(expected).max())
+    assert np.abs(modes.quadratic_form(split.blocks(lone.data)[1], phi)).max() > 0
+
+
+def test_eigen_solution_with_csr_mass_is_the_csc_one(setup):
+    """ARPACK's M products from the CSR copy of M (row sums) give the eigenpairs of the CSC
+    products (column sweeps) to the last bit: the same terms added in the same order."""
+    _, mats, _ = setup
+    K, M, _ = modes.reduced_system(mats, 2)
+    k = 4
+    assert K.shape[0] > max(2 * k + 2, 200)                      # the ARPACK path
+    vals, vecs = modes._eigen(K, M, k, "test", 2)
+    sigma = -(2 * np.pi * modes.SHIFT_HZ) ** 2
+    lu = modes._shift_invert(K - sigma * M)
+    ref_vals, ref_vecs = spla.eigsh(
+        K, k=k, M=M.tocsc(), sigma=sigma, which="LM", OPinv=spla.LinearOperator(
+            K.shape, matvec=lu.solve, dtype=float),
+        v0=np.random.default_rng(12345).standard_normal(K.shape[0]),
+        ncv=min(K.shape[0], max(2 * k + 1, k + 32)), tol=1e-10)
+    order = np.argsort(ref_vals)
+    np.testing.assert_array_equal(vals, ref_vals[order])
+    np.testing.assert_array_equal(vecs, ref_vecs[:, order])
+
+
 def test_stored_matrices_give_the_assembled_tilde_stiffness(setup):
     """The real tilde stiffness combined from K0, K1, K2 on the shared pattern (same / cross
     split) equals fe.stiffness's complex S^H K(n) S, entry by entry, for n = 0..3."""

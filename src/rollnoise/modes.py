@@ -119,12 +119,14 @@ def kronecker_projection(products: list[np.ndarray], block: np.ndarray,
     """:func:`hermitian_projection` of A = m ⊗ C (the mass-like matrices M, G, B): the split
     by u_θ dofs acts on the 3 × 3 block C (``same``: both or neither index u_θ; ``cross``:
     signed + in the u_θ column, − in the u_θ row), so three products m φ_c serve M, G and B
-    where the CSR products pass over the nine-fold pattern of each."""
+    where the CSR products pass over the nine-fold pattern of each. A part without entries
+    (J's same part, I's and E's cross part) is exact zeros without a product."""
     theta = np.arange(3) == 1
     same = theta[:, None] == theta[None, :]
     parts = (np.where(same, block, 0.0), np.where(same, 0.0, block * np.where(theta, 1.0, -1.0)))
-    return (phi.T @ kronecker_product(products, parts[0])
-            + 1j * (phi.T @ kronecker_product(products, parts[1])))
+    real, imag = (phi.T @ kronecker_product(products, part) if part.any()
+                  else np.zeros((phi.shape[1],) * 2) for part in parts)
+    return real + 1j * imag
 
 
 def reduced_system(mats, n: int, stored: StoredMatrices | None = None):
@@ -160,8 +162,10 @@ def _eigen(K, M, k: int, wheel: str, n: int):
     v0 = np.random.default_rng(12345).standard_normal(size)
     try:
         # tol 1e-10: eigenvalues agree with tol=0 (machine precision) to ~1e-14, ~40 % faster
-        vals, vecs = spla.eigsh(K, k=k, M=M, sigma=sigma, which="LM", v0=v0, OPinv=opinv,
-                                ncv=min(size, max(2 * k + 1, k + 32)), tol=1e-10)
+        # M in CSR: ARPACK takes three M products per Lanczos step; the row sums of CSR add
+        # the same terms in the same order as CSC's column sweep, at ~60 % of its cost
+        vals, vecs = spla.eigsh(K, k=k, M=M.tocsr(), sigma=sigma, which="LM", v0=v0,
+                                OPinv=opinv, ncv=min(size, max(2 * k + 1, k + 32)), tol=1e-10)
     except spla.ArpackNoConvergence as exc:
         raise ModalBasisError(
             f"{wheel}, n = {n}: the eigen-solver (ARPACK shift-invert) did not converge: only "
@@ -250,9 +254,18 @@ def split_projection(split: CouplingSplit, parts, phi: np.ndarray) -> np.ndarray
     [real, imaginary] on the pattern of ``split``."""
     out = []
     for data in parts:
-        same, cross = split.blocks(data)
-        out.append(phi.T @ (same @ phi) + 1j * (phi.T @ (cross @ phi)))
+        same, cross = (quadratic_form(block, phi) for block in split.blocks(data))
+        out.append(same + 1j * cross)
     return out[0] if len(out) == 1 else out[0] + 1j * out[1]
+
+
+def quadratic_form(A: sp.csr_matrix, phi: np.ndarray) -> np.ndarray:
+    """φᵀ A φ (mode, mode2); exact zeros without a product where A holds only zeros (the
+    stored matrices put K0, K2, Kg0, Kg2 on the ``same`` entries only and K1, Kg1 on the
+    ``cross`` ones, so half the blocks of a split are zero)."""
+    if not A.data.any():
+        return np.zeros((phi.shape[1],) * 2)
+    return phi.T @ (A @ phi)
 
 
 def surface_operator(mesh: xr.Dataset, tags, n_dof: int, order: int = 4):
