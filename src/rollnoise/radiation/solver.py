@@ -284,17 +284,41 @@ def integral_operators(boundary: Boundary, row_r, row_z, row_node, k: float, n_m
         G_sp = _weight_points(G.reshape(N1, 2, P, q), pairs.wsp)
         if contract is None:
             Hloc[:, im, ie], Gloc[:, im, ie] = H_sp, G_sp
-        else:  # as sparse (rows × nodes) and (rows × element·3) matrices: duplicates are summed
-            nodes = boundary.elements[ie].ravel()
-            local = (3 * ie[:, None] + np.arange(3)).ravel()
-            rows = np.repeat(im, 3)
-            for n in range(N1):
-                Hloc[n] += scipy.sparse.coo_matrix(
-                    (H_sp[n].ravel(), (rows, nodes)), shape=Hloc.shape[1:]).toarray()
+        else:  # H onto the nodes; G as a (rows × element·3) matrix applied to q
+            _add_to_nodes(Hloc, im, boundary.elements[ie], H_sp)
+            pattern = _csr_pattern(im, ie, (M, 3 * E))
             for i, n in enumerate(orders):
-                Gloc[i] += scipy.sparse.csr_matrix(
-                    (G_sp[n].ravel(), (rows, local)), shape=(M, 3 * E)) @ qv[i]
+                Gloc[i] += pattern(G_sp[n]) @ qv[i]
     return _Operators(Hloc, Gloc, quad.c_static.copy())
+
+
+def _add_to_nodes(out, rows, nodes, values):
+    """out[n, rows[p], nodes[p, a]] += values[n, p, a] for pairs p (unique (row, element)) and
+    local nodes a: for one a no (row, node) repeats when each node is the a-th node of one
+    element (a chain of elements), so that each a is one indexed addition; otherwise the
+    unbuffered ``np.add.at``."""
+    for a in range(nodes.shape[1]):
+        cols = nodes[:, a]
+        key = rows * out.shape[-1] + cols
+        if np.unique(key).size == key.size:
+            out[:, rows, cols] += values[:, :, a]
+        else:
+            np.add.at(out, (slice(None), rows, cols), values[:, :, a])
+
+
+def _csr_pattern(im, ie, shape):
+    """A function of element-local values (P, 3) of the pairs (``im``, ``ie``) returning the
+    sparse (rows × element·3) matrix with them at (im, 3ie + a): the index structure (sorting
+    of the entries) is built once for all harmonics."""
+    rows = np.repeat(im, 3)
+    local = (3 * ie[:, None] + np.arange(3)).ravel()
+    order = np.lexsort((local, rows))
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(rows, minlength=shape[0]))])
+    indices = local[order]
+
+    def matrix(values):
+        return scipy.sparse.csr_matrix((values.reshape(-1)[order], indices, indptr), shape=shape)
+    return matrix
 
 
 def incidence(boundary: Boundary) -> scipy.sparse.csr_matrix:
@@ -321,32 +345,35 @@ def section_area(boundary: Boundary) -> float:
 
 
 def _inside(points, a, b):
-    """Even–odd test with a ray towards +r (the axis closure is never crossed)."""
-    pr, pz = points[:, :1], points[:, 1:]
-    straddle = (a[None, :, 1] > pz) != (b[None, :, 1] > pz)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rc = a[None, :, 0] + (pz - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (
-            b[None, :, 1] - a[None, :, 1])
-    return (np.count_nonzero(straddle & (rc > pr), axis=1) % 2) == 1
+    """Even–odd test with a ray towards +r (the axis closure is never crossed): the crossing
+    radius is computed for the segments that straddle the point's z only."""
+    i, s = np.nonzero((a[None, :, 1] > points[:, 1:]) != (b[None, :, 1] > points[:, 1:]))
+    rc = a[s, 0] + (points[i, 1] - a[s, 1]) * (b[s, 0] - a[s, 0]) / (b[s, 1] - a[s, 1])
+    return np.bincount(i[rc > points[i, 0]], minlength=len(points)) % 2 == 1
 
 
 def _depth_and_thickness(points, a, b):
-    """Distance d to Γ ∪ axis and local thickness d + (ray distance to the opposite side)."""
-    ab = b - a
-    ap = points[:, None, :] - a[None]
-    s = np.clip(np.einsum("psc,sc->ps", ap, ab) / np.einsum("sc,sc->s", ab, ab), 0.0, 1.0)
-    foot = a[None] + s[..., None] * ab[None]
-    dist = np.linalg.norm(points[:, None, :] - foot, axis=-1)
+    """Distance d to Γ ∪ axis and local thickness d + (ray distance to the opposite side).
+
+    Points (P, 2) × segments a → b (S, 2) as (P, S) arrays of the r and z components."""
+    abr, abz = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    pr, pz = points[:, :1], points[:, 1:]
+    apr, apz = pr - a[:, 0], pz - a[:, 1]
+    s = np.clip((apr * abr + apz * abz) / (abr * abr + abz * abz), 0.0, 1.0)
+    dr, dz = pr - (a[:, 0] + s * abr), pz - (a[:, 1] + s * abz)  # point − foot
+    dist = np.sqrt(dr * dr + dz * dz)
+    rows = np.arange(len(points))
     j = np.argmin(dist, axis=1)
-    d = dist[np.arange(len(points)), j]
-    u = (points - foot[np.arange(len(points)), j]) / d[:, None]
+    d = dist[rows, j]
+    u = np.stack([dr[rows, j], dz[rows, j]], axis=1) / d[:, None]
     on_axis = points[:, 0] < d
     d = np.where(on_axis, points[:, 0], d)
     u = np.where(on_axis[:, None], np.array([1.0, 0.0]), u)
-    cross = u[:, None, 0] * ab[None, :, 1] - u[:, None, 1] * ab[None, :, 0]
+    ur, uz = u[:, :1], u[:, 1:]
+    cross = ur * abz - uz * abr
     with np.errstate(divide="ignore", invalid="ignore"):
-        t = (ap[..., 1] * ab[None, :, 0] - ap[..., 0] * ab[None, :, 1]) / cross
-        sp = (ap[..., 1] * u[:, None, 0] - ap[..., 0] * u[:, None, 1]) / cross
+        t = (apz * abr - apr * abz) / cross
+        sp = (apz * ur - apr * uz) / cross
     hit = (t > 1e-12 * (1 + d[:, None])) & (sp >= 0) & (sp <= 1)
     t_hit = np.where(hit, t, np.inf).min(axis=1)
     with np.errstate(divide="ignore"):
@@ -396,14 +423,18 @@ def far_field(boundary: Boundary, k: float, n_values, p, q, *, n_gauss: int = 4,
 
     F_n(ϑ) = ½ ∫_Γ [p ∂E/∂n′ − E q] r′ds′ with E = iⁿ J_n(kr′sinϑ) e^{ikz′cosϑ} and
     ∂E/∂n′ = iⁿ [k sinϑ n_r′ J_n′ + ik cosϑ n_z′ J_n] e^{ikz′cosϑ} (docs/bem.md). p and q are
-    interpolated to the Gauss points first, so that each n is two complex matrix products
-    (θ × Gauss points) · (Gauss points × rhs) and no operator to the nodes is formed.
+    interpolated to the Gauss points first, so that each n is a few matrix products
+    (θ × Gauss points) · (Gauss points × rhs) and no operator to the nodes is formed. The GL
+    nodes μ = cos ϑ are symmetric: at ±μ the Bessel factors agree and e^{±ikz′μ} = c ± is, so the
+    products are real ones, (cJ)X and (sJ)X, at the μ ≤ 0 half and give both halves.
     """
     n_values = np.asarray(n_values)
     extent = 2 * boundary.r.max() + np.ptp(boundary.z)
     n_theta = n_theta or int(np.ceil(k * extent) + 20 + np.abs(n_values).max())
     mu, wt = gauss_legendre(n_theta)
-    sin_t = np.sqrt(1.0 - mu * mu)
+    half = (n_theta + 1) // 2  # μ ≤ 0; the node μ = 0 of an odd rule is its own mirror
+    mu_h = mu[:half]
+    sin_t = np.sqrt(1.0 - mu_h * mu_h)
     xg, wg = gauss_legendre(n_gauss)
     yr, yz, jac, nr, nz, N = element_points(boundary.coordinates(), xg)
     E, rhs = boundary.n_elements, p.shape[-1]
@@ -415,15 +446,31 @@ def far_field(boundary: Boundary, k: float, n_values, p, q, *, n_gauss: int = 4,
         n_values.size, -1, 2 * rhs)
     orders = np.abs(n_values)
     J = bessel_j_orders(int(orders.max()) + 1, k * yr.reshape(1, -1) * sin_t[:, None])
-    phase = np.exp(1j * k * yz.reshape(1, -1) * mu[:, None])  # (θ, E·g)
+    arg = k * yz.reshape(1, -1) * mu_h[:, None]  # (θ/2, E·g)
+    cos_p, sin_p = np.cos(arg), np.sin(arg)
     F = np.empty((n_values.size, n_theta, rhs), complex)
+    mirror = np.arange(n_theta - 1, n_theta - 1 - half, -1)  # index of −μ
     for i, order in enumerate(orders):  # one n at a time: bounded memory
         # E_{−n} = E_n: i^{−n} J_{−n} = i^{−n} (−1)^n J_n = iⁿ J_n
         dJ = 0.5 * ((J[order - 1] if order > 0 else -J[1]) - J[order + 1])  # J_n′
-        both = (phase * J[order]) @ PQ[i]  # (θ, 2 rhs): ik cosϑ n_z′ part and −E q part
-        F[i] = (1j ** order) * ((k * sin_t[:, None]) * ((phase * dJ) @ P_r[i])
-                                + mu[:, None] * both[:, :rhs] + both[:, rhs:])
+        both_c, both_s = _real_product(J[order], cos_p, sin_p, PQ[i])  # (θ/2, 2 rhs) each
+        dj_c, dj_s = _real_product(dJ, cos_p, sin_p, P_r[i])
+        ks = (k * sin_t)[:, None]
+        for sign, index in ((1.0, slice(0, half)), (-1.0, mirror)):
+            both = both_c + sign * 1j * both_s  # (phase J) PQ at ±μ
+            F[i, index] = (1j ** order) * (ks * (dj_c + sign * 1j * dj_s)
+                                           + sign * mu_h[:, None] * both[:, :rhs]
+                                           + both[:, rhs:])
     return F, wt
+
+
+def _real_product(bessel, cos_p, sin_p, X):
+    """(c·J) X and (s·J) X (θ, cols) complex, by real matrix products with the real and
+    imaginary parts of X (points, cols) side by side."""
+    cols = X.shape[-1]
+    Xr = np.concatenate([X.real, X.imag], axis=-1)
+    out_c, out_s = ((bessel * trig) @ Xr for trig in (cos_p, sin_p))
+    return (out_c[:, :cols] + 1j * out_c[:, cols:], out_s[:, :cols] + 1j * out_s[:, cols:])
 
 
 def _weight_points(planes, weights):
@@ -587,12 +634,12 @@ def least_squares(A, b, n: int) -> np.ndarray:
     A = [A₁; A₂], against b (n + c, rhs), by the LU factors of the square block A₁.
 
     With C = A₂A₁⁻¹ and y = A₁x the problem is min ‖y − b₁‖² + ‖Cy − b₂‖², solved by
-    y = b₁ + Cᴴ(I + CCᴴ)⁻¹(b₂ − Cb₁) (docs/bem.md, CHIEF): x = x₀ + A₁⁻¹W z with
-    x₀ = A₁⁻¹b₁, W = A₁⁻ᴴA₂ᴴ (= Cᴴ) and (I + WᴴW) z = b₂ − A₂x₀, a c × c positive definite
-    system. The LU factors cost half the Householder QR of [A | b]; where A₁ is close to
-    singular (estimated reciprocal condition below ``_RCOND_MIN``: near an irregular
-    frequency, where the CHIEF rows carry the solution) the QR route is taken instead
-    (:func:`_least_squares_qr`).
+    y = b₁ + Cᴴ(I + CCᴴ)⁻¹(b₂ − Cb₁) (docs/bem.md, CHIEF): with W = A₁⁻ᴴA₂ᴴ (= Cᴴ),
+    (I + WᴴW) z = b₂ − Wᴴb₁ (a c × c positive definite system) and x = A₁⁻¹(b₁ + W z), so the
+    factors are applied to the c columns of A₂ᴴ and to the rhs columns only. The LU factors
+    cost half the Householder QR of [A | b]; where A₁ is close to singular (estimated
+    reciprocal condition below ``_RCOND_MIN``: near an irregular frequency, where the CHIEF
+    rows carry the solution) the QR route is taken instead (:func:`_least_squares_qr`).
     """
     A1, A2 = A[:n], A[n:]
     lu = scipy.linalg.lu_factor(A1, check_finite=False)
@@ -603,11 +650,10 @@ def least_squares(A, b, n: int) -> np.ndarray:
     if A2.shape[0] == 0:
         return scipy.linalg.lu_solve(lu, b, check_finite=False)
     W = scipy.linalg.lu_solve(lu, A2.conj().T, trans=2, check_finite=False)
-    x0, V = np.hsplit(scipy.linalg.lu_solve(lu, np.hstack([b[:n], W]), check_finite=False),
-                      [b.shape[1]])  # x₀ and A₁⁻¹W in one pass over the factors
-    S = np.eye(A2.shape[0]) + W.conj().T @ W
-    z = scipy.linalg.solve(S, b[n:] - A2 @ x0, assume_a="pos", check_finite=False)
-    return x0 + V @ z
+    Wh = W.conj().T
+    S = np.eye(A2.shape[0]) + Wh @ W
+    z = scipy.linalg.solve(S, b[n:] - Wh @ b[:n], assume_a="pos", check_finite=False)
+    return scipy.linalg.lu_solve(lu, b[:n] + W @ z, check_finite=False)
 
 
 def _least_squares_qr(A, b, n: int) -> np.ndarray:
