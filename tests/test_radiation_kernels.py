@@ -148,3 +148,79 @@ def test_bessel_orders_match_scipy_including_small_arguments():
     J = rad.bessel_j_orders(11, x)
     ref = special.jv(np.arange(12)[:, None], x[None])
     np.testing.assert_allclose(J, ref, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("n_theta", [37, 38])
+def test_far_field_equals_direct_evaluation_at_every_angle(n_theta):
+    """F_n(ϑ) = ½∫[p ∂E/∂n′ − E q] r′ds′, E = i^|n| J_|n|(kr′sinϑ) e^{ikz′cosϑ}, written out at
+    every GL node μ = cos ϑ with ``scipy.special.jv``/``jvp`` and ``np.exp`` (the solver forms
+    the μ ≤ 0 half and mirrors it), for an odd and an even rule, n = 0, 1, −2, 5."""
+    from scipy import special
+
+    b = rad.boundary_from_polyline([(0.0, -0.05), (0.3, -0.05), (0.3, 0.08), (0.1, 0.05),
+                                    (0.0, 0.05)], 0.02)
+    k, n_values, rhs = 40.0, np.array([0, 1, -2, 5]), 3
+    rng = np.random.default_rng(8)
+    p = rng.standard_normal((4, b.n_nodes, rhs)) + 1j * rng.standard_normal((4, b.n_nodes, rhs))
+    q = rng.standard_normal((4, 3 * b.n_elements, rhs)) + 1j * rng.standard_normal(
+        (4, 3 * b.n_elements, rhs))
+    F, wt = rad.far_field(b, k, n_values, p, q, n_theta=n_theta)
+    mu, w = np.polynomial.legendre.leggauss(n_theta)
+    xg, wg = np.polynomial.legendre.leggauss(4)
+    yr, yz, jac, nr, nz, N = rad.element_points(b.coordinates(), xg)
+    sin_t = np.sqrt(1 - mu ** 2)[:, None, None]
+    phase = np.exp(1j * k * yz * mu[:, None, None])  # (θ, E, g)
+    for i, n in enumerate(np.abs(n_values)):
+        x = k * yr * sin_t
+        E = 1j ** n * special.jv(n, x) * phase
+        dE = 1j ** n * (k * sin_t * nr * special.jvp(n, x) + 1j * k * mu[:, None, None] * nz
+                        * special.jv(n, x)) * phase
+        pg = np.einsum("ega,ear->egr", N, p[i][b.elements])
+        qg = np.einsum("ega,ear->egr", N, q[i].reshape(-1, 3, rhs))
+        ref = 0.5 * np.einsum("eg,teg,egr->tr", wg * jac * yr, dE, pg) - 0.5 * np.einsum(
+            "eg,teg,egr->tr", wg * jac * yr, E, qg)
+        np.testing.assert_allclose(F[i], ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    np.testing.assert_allclose(wt, w, rtol=1e-14)
+
+
+def test_pair_values_added_onto_shared_and_repeated_nodes():
+    """Element-local values of (row, element) pairs summed onto the nodes
+    (``solver._add_to_nodes``): a chain (each node the a-th node of one element, one indexed
+    addition per a) and elements sharing an a-th node (unbuffered route), against
+    ``np.add.at``."""
+    from rollnoise.radiation.solver import _add_to_nodes
+
+    rng = np.random.default_rng(9)
+    chain = np.stack([2 * np.arange(6), 2 * np.arange(6) + 1, (2 * np.arange(6) + 2) % 12], 1)
+    shared = np.array([[0, 1, 2], [0, 3, 4], [2, 5, 0]])
+    for elements, nodes in ((chain, 12), (shared, 6)):
+        rows, el = np.nonzero(rng.random((5, len(elements))) < 0.7)
+        values = rng.standard_normal((3, rows.size, 3)) + 1j * rng.standard_normal(
+            (3, rows.size, 3))
+        out = np.zeros((3, 5, nodes), complex)
+        _add_to_nodes(out, rows, elements[el], values)
+        ref = np.zeros_like(out)
+        for a in range(3):
+            np.add.at(ref, (slice(None), rows, elements[el, a]), values[:, :, a])
+        np.testing.assert_allclose(out, ref, rtol=0, atol=1e-15)
+
+
+def test_chief_candidate_inside_depth_and_thickness_on_a_rectangle():
+    """Even–odd inside test, distance d to Γ and thickness (d + ray distance to the opposite
+    side) of the CHIEF candidates on the section 0.1 ≤ r ≤ 0.5, |z| ≤ 0.05: inside exactly
+    where the rectangle holds the point; d = distance to the nearest side; thickness 0.1 where
+    that side is a face z = ±0.05, 0.4 where it is r = 0.1 or 0.5."""
+    from rollnoise.radiation.solver import _depth_and_thickness, _inside, _outline_segments
+
+    b = rad.boundary_from_polyline([(0.1, -0.05), (0.5, -0.05), (0.5, 0.05), (0.1, 0.05)], 0.03)
+    a, e = _outline_segments(b)
+    rng = np.random.default_rng(10)
+    pts = np.column_stack([rng.uniform(0.0, 0.6, 3000), rng.uniform(-0.1, 0.1, 3000)])
+    inside = _inside(pts, a, e)
+    assert np.array_equal(inside, (np.abs(pts[:, 0] - 0.3) < 0.2) & (np.abs(pts[:, 1]) < 0.05))
+    p = pts[inside]
+    sides = np.column_stack([p[:, 0] - 0.1, 0.5 - p[:, 0], p[:, 1] + 0.05, 0.05 - p[:, 1]])
+    d, thick = _depth_and_thickness(p, a, e)
+    np.testing.assert_allclose(d, sides.min(1), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(thick, np.where(sides.argmin(1) < 2, 0.4, 0.1), rtol=0,
+                               atol=1e-13)
