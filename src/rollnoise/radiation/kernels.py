@@ -129,51 +129,54 @@ def _ring_kernels_nt(r, z, rs, zs, nrs, nzs, k, n_max, n_phi, g0s, h0s, out=None
     return G, H
 
 
-_TABLE = 16384  # e^{−iθ} at θ = 2πj/_TABLE: the rest |b| ≤ π/_TABLE needs Taylor terms to b³
+_TABLE = 2048  # e^{−iθ} at θ = 2πj/_TABLE: the rest |b| ≤ π/_TABLE needs Taylor terms to b⁴
 _STEP = 2.0 * np.pi / _TABLE
-_EXP_TABLE = np.exp(-1j * _STEP * np.arange(_TABLE))  # 256 kB: one gather per value
+_COS = np.cos(_STEP * np.arange(_TABLE))
+_MINUS_SIN = -np.sin(_STEP * np.arange(_TABLE))
 _ROUND = 1.5 * 2.0 ** 52  # x + _ROUND − _ROUND rounds x to an integer held in the low bits
 
 
 def _exp_work(shape):
-    """Work arrays of :func:`_exp_minus_i`: three float arrays, one int64 and one complex."""
-    return [*(np.empty(shape) for _ in range(3)), np.empty(shape, np.int64),
-            np.empty(shape, complex)]
+    """Work arrays of :func:`_exp_minus_i`: four float arrays and one int64 array."""
+    return [*(np.empty(shape) for _ in range(4)), np.empty(shape, np.int64)]
 
 
 def _exp_minus_i(x, re, im, scale, work):
     """re + i·im = scale·e^{−ix} for real x (|x| < 2^50), in cache-sized element-wise passes.
 
     x = (j + f)·2π/T with j an integer and |f| ≤ ½: e^{−ix} = e^{−2πij/T} e^{−ib} with the first
-    factor from a table of T = 16384 values (one complex gather) and b = f·2π/T
-    (|b| ≤ 1.92e-4) from cos b ≈ 1 − b²/2 and sin b ≈ b − b³/6 (truncation b⁴/24 ≤ 6e-17),
-    written in f with the powers of 2π/T in the coefficients. About 5× cheaper here than
-    ``np.cos`` + ``np.sin`` at the arguments of the wheel (kR up to ~200), with the same
-    accuracy. ``scale`` (the factor 1/R of the kernel) is applied on the way.
+    factor from a table of T = 2048 values and b = f·2π/T (|b| ≤ 1.6e-3) from cos b ≈ 1 − b²/2
+    + b⁴/24 and sin b ≈ b − b³/6 (truncation below 1e-16). About 3× cheaper here than
+    ``np.cos`` + ``np.sin`` (or ``np.tan`` of x/2) at the arguments of the wheel (kR up to ~200),
+    with the same accuracy. ``scale`` (the factor 1/R of the kernel) is applied on the way.
     """
-    t, j, cb, index, table = work
+    t, j, cb, sb, index = work
     np.multiply(x, 1.0 / _STEP, out=t)
     np.add(t, _ROUND, out=j)
     np.bitwise_and(j.view(np.int64), _TABLE - 1, out=index)  # j mod T from the low bits
     j -= _ROUND  # j
-    t -= j  # f
-    np.multiply(t, t, out=j)  # f²
-    np.multiply(j, -0.5 * _STEP ** 2, out=cb)
+    t -= j
+    t *= _STEP  # b
+    np.multiply(t, t, out=j)  # b²
+    np.multiply(j, 1.0 / 24.0, out=cb)
+    cb -= 0.5
+    cb *= j
     cb += 1.0  # cos b
-    j *= -_STEP ** 3 / 6.0
-    j += _STEP
-    j *= t  # sin b
+    np.multiply(j, -1.0 / 6.0, out=sb)
+    sb += 1.0
+    sb *= t  # sin b
     cb *= scale
-    j *= scale
-    np.take(_EXP_TABLE, index, out=table, mode="wrap")  # cos_j − i sin_j
-    cos_j, msin_j = table.real, table.imag
+    sb *= scale
+    cos_j, msin_j = t, j  # (cos − i sin)(2πj/T)
+    np.take(_COS, index, out=cos_j, mode="wrap")
+    np.take(_MINUS_SIN, index, out=msin_j, mode="wrap")
     # (cos_j − i sin_j)(cos b − i sin b)
     np.multiply(cos_j, cb, out=re)
-    np.multiply(msin_j, j, out=t)
-    re += t
+    np.multiply(msin_j, sb, out=im)
+    re += im
     np.multiply(msin_j, cb, out=im)
-    np.multiply(cos_j, j, out=t)
-    im -= t
+    np.multiply(cos_j, sb, out=cb)
+    im -= cb
     return re, im
 
 
