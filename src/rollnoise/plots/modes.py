@@ -33,8 +33,9 @@ def plot_mode_shapes(mesh: xr.Dataset, modes: xr.Dataset, harmonics=(0, 1, 2, 3,
     r, z = mesh["r"].values * 1e3, mesh["z"].values * 1e3
     aspect = np.ptp(r) / max(np.ptp(z), 1e-12)
     width = 2.4
-    fig = Figure(figsize=(width * per_harmonic, (min(max(width * aspect, 1.2), 4.0) + 0.5)
-                          * len(ns)), layout="constrained")
+    # a row: the equal-aspect axes (at least 0.5 in tall) and their two-line title
+    fig = Figure(figsize=(width * per_harmonic, (min(max(width * aspect, 0.5), 4.0) + 0.6)
+                          * len(ns) + 0.4), layout="constrained")
     axes = fig.subplots(len(ns), per_harmonic, squeeze=False)
     size = max(np.ptp(r), np.ptp(z))
     seg = mesh["boundary_edges"].values[:, [0, 2, 1]]  # start, middle, end
