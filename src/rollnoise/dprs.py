@@ -178,9 +178,9 @@ class RollingResult:
 def height_range(field: np.ndarray, bed: WinklerBed, line_offset: int) -> float:
     """Largest range max r − min r of the roughness under the bed at any wheel position (m),
     over the bed's bounding rectangle (a superset of its springs, so never too small)."""
-    nx, ny = int(np.abs(bed.ix).max()), int(np.abs(bed.iy).max())
     from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
+    nx, ny = int(np.abs(bed.ix).max()), int(np.abs(bed.iy).max())
     rows = field[:, line_offset - ny:line_offset + ny + 1]
     top = maximum_filter1d(rows.max(axis=1), 2 * nx + 1, mode="wrap")
     bottom = minimum_filter1d(rows.min(axis=1), 2 * nx + 1, mode="wrap")
