@@ -276,6 +276,21 @@ def _track_function(f):
     return y
 
 
+def test_coupled_poles_are_converged_and_each_found_once():
+    """coupled_poles of the 160-mode wheel: the Newton iteration runs to convergence, so more
+    steps do not move a root (within 1e-5 of its half-width |Re s|), and a root found by two
+    overlapping windows is returned once (no two roots within 1e-3 half-widths)."""
+    mob = _many_mode_mobility()
+    roots = ia.coupled_poles(mob, "nonrotating", _track_function, 100.0, 10000.0)
+    more = ia.coupled_poles(mob, "nonrotating", _track_function, 100.0, 10000.0,
+                            iterations=80)
+    assert roots.size > 100 and roots.size == more.size
+    assert np.all(np.abs(roots - more) <= 1e-5 * np.abs(roots.real))
+    gap = np.abs(roots[:, None] - roots[None, :]) / np.abs(roots.real)[:, None]
+    np.fill_diagonal(gap, np.inf)
+    assert gap.min() > 1e-3
+
+
 def _ring_response(ring, mob, rule, band_set, speed, keep_modal=False, models=None):
     wl = bands.third_octave_bands(0.005, 2.0, reference=1.0)
     ms = 1e-12 * (wl["centre"] / 0.1) ** 2

@@ -1151,6 +1151,10 @@ _PIECE_POLES = 16
 #: are lumped (:func:`_lumped_below`, and a constant above)
 _PIECE_REACH = 1.2
 _PIECE_REACH_ABOVE = 1.12
+#: a coupled root is converged when its Newton step is below this fraction of its half-width
+#: |Re s|; two roots closer than ``_ROOT_MERGE`` half-widths are one root found twice
+_ROOT_STEP = 1e-6
+_ROOT_MERGE = 1e-4
 
 
 def _det2(y: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -1259,7 +1263,7 @@ def _wheel_sums(z: np.ndarray, poles: np.ndarray, flat: np.ndarray, chunk: int =
 
 
 def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upper: float,
-                  window: float = 2.0 ** (1.0 / 3.0), newton: int = 4) -> np.ndarray:
+                  window: float = 2.0 ** (1.0 / 3.0), iterations: int = 30) -> np.ndarray:
     """Poles (rad/s) of the wheel coupled to rail and contact in [lower, upper] (Hz): the
     roots of det[Y_w(s) + Y_t(ω)] = 0 (eq. 30's matrix; ``track_mobility(f)`` gives the rail
     plus contact mobility Y_t (freq, 2, 2) at real frequencies f).
@@ -1271,12 +1275,15 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     conjugate poles) and the weakly coupled ones (whose coupled pole stays within a tenth of
     their half-width) are lumped into a constant, every other pole below r f_b is explicit
     (a strongly coupled mode may move far: a contact spring raises it by hundreds of Hz);
-    roots within half a window beyond the window are kept and duplicates merged;
+    roots within half a window beyond the window are kept;
     each C_k is of rank one (a_k b_kᵀ), so Y(s) = D + Σ λ_k a_k b_kᵀ/(s − λ_k) and its zeros
     are the eigenvalues of Λ − B D⁻¹ A (a state-space realisation; above ``_DIRECT_POLES``
-    explicit poles found in pieces, :func:`_window_zeros`). ``newton`` steps of
-    Newton's method on det Y(s) with the full Y_w and Y_t continued to first order off the real
-    axis (Y_t(iω + x) ≈ Y_t(iω) + x dY_t/d(iω)) refine them.
+    explicit poles found in pieces, :func:`_window_zeros`). Newton's method on det Y(s) with
+    the full Y_w and Y_t continued to first order off the real axis (Y_t(iω + x) ≈ Y_t(iω) +
+    x dY_t/d(iω)) refines each root until its step is below ``_ROOT_STEP`` of its half-width
+    |Re s| (at most ``iterations`` steps): the continuation makes the iteration converge
+    linearly, in 4–16 steps. The roots found by two overlapping windows then coincide and
+    one of each pair within ``_ROOT_MERGE`` half-widths is kept.
     """
     poles, residues = _contact_terms(mob, model)
     inv_mass = mob["rigid_body_inverse_mass"].values.reshape(2, 2).astype(complex)
@@ -1344,13 +1351,19 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
 
     flat = residues.reshape(-1, 4)
     s = s[np.isfinite(s)]
-    for _ in range(newton):
-        value, slope = det_and_slope(s)
+    moving = np.ones(s.size, bool)
+    for _ in range(iterations):
+        if not moving.any():
+            break
+        z = s[moving]
+        value, slope = det_and_slope(z)
         good = np.isfinite(value) & np.isfinite(slope) & (slope != 0)
-        step = np.where(good, value / np.where(good, slope, 1.0), 0.0)
-        new = s - step
+        new = z - np.where(good, value / np.where(good, slope, 1.0), 0.0)
         # a root never crosses to the unstable side: there, halve its damping instead
-        s = np.where(new.real < 0, new, 0.5 * s.real + 1j * new.imag)
+        new = np.where(new.real < 0, new, 0.5 * z.real + 1j * new.imag)
+        s[moving] = new
+        moving[moving] = np.abs(new - z) > np.maximum(_ROOT_STEP * np.abs(new.real),
+                                                      1e-12 * np.abs(new))
     # an eigenvalue of the realisation on a free pole that does not couple (a degenerate pair,
     # e.g. ±n of the nonrotating wheel, leaves one combination uncoupled) is a pole of det Y,
     # where Newton's steps are as small as at a root: such values, within 1e-3 of the pole's
@@ -1367,6 +1380,5 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     s = s[np.isfinite(s) & (s.real < 0) & (s.imag >= 2 * np.pi * lower)
           & (s.imag <= 2 * np.pi * upper)]
     s = s[np.lexsort((s.real, s.imag))]
-    distinct = np.ones(s.size, bool)
-    distinct[1:] = np.abs(np.diff(s)) > 1e-9 * np.abs(s[1:])
-    return s[distinct]
+    twin = np.abs(s[:, None] - s[None, :]) <= _ROOT_MERGE * np.abs(s.real)[:, None]
+    return s[~np.tril(twin, -1).any(axis=1)]
