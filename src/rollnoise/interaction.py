@@ -1164,6 +1164,12 @@ def _det2(y: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
                    - dy[..., 0, 1] * y[..., 1, 0] - y[..., 0, 1] * dy[..., 1, 0])
 
 
+def _inv2(y: np.ndarray) -> np.ndarray:
+    """Y⁻¹ = adj Y/det Y of a 2×2 matrix (inf/NaN where det Y = 0)."""
+    return np.array([[y[1, 1], -y[0, 1]], [-y[1, 0], y[0, 0]]]) / (y[0, 0] * y[1, 1]
+                                                                   - y[0, 1] * y[1, 0])
+
+
 def _characteristic_log_slope(s: np.ndarray, lam: np.ndarray, outer: np.ndarray,
                               d: np.ndarray) -> np.ndarray:
     """d/ds log det(sI − Λ + C D⁻¹ Aᵀ) = (det Y)'/det Y + Σ_k 1/(s − λ_k), with
@@ -1204,7 +1210,7 @@ def _piece_seeds(lam, a, c, outer, d, low: float, high: float) -> np.ndarray:
         lam_r = np.concatenate([lam_r, np.zeros(2)])
         a_r = np.concatenate([a_r, mass.T])
         c_r = np.concatenate([c_r, np.eye(2)])
-    values = np.linalg.eigvals(np.diag(lam_r) - c_r @ np.linalg.inv(d) @ a_r.T)
+    values = np.linalg.eigvals(np.diag(lam_r) - c_r @ _inv2(d) @ a_r.T)
     return values[(values.imag >= low / 1.05) & (values.imag < high * 1.05)]
 
 
@@ -1213,21 +1219,25 @@ def _window_zeros(lam, a, b, d, low: float, high: float, iterations: int = 50) -
     (rad/s), without forming it whole. The span is cut into pieces of about ``_PIECE_POLES``
     poles; each piece's reduced realisation (:func:`_piece_seeds`) gives estimates, which
     Newton's method on the characteristic polynomial of the whole realisation
-    (:func:`_characteristic_log_slope`, O(poles) per estimate) refines to convergence: the
-    same eigenvalues to rounding. Eigenvalues on a free pole (the uncoupled combination of a
-    degenerate pair: a pole of det Y, not a root, which coupled_poles drops anyway), estimates
-    that do not converge and eigenvalues found twice are dropped."""
+    (:func:`_characteristic_log_slope`, O(poles) per estimate) refines to convergence (each
+    estimate until its step is at rounding): the same eigenvalues to rounding. Eigenvalues on
+    a free pole (the uncoupled combination of a degenerate pair: a pole of det Y, not a root,
+    which coupled_poles drops anyway), estimates that do not converge and eigenvalues found
+    twice are dropped."""
     c = b * lam[:, None]
     outer = (a[:, :, None] * c[:, None, :]).reshape(-1, 4)
     count = np.count_nonzero((lam.imag >= low) & (lam.imag < high))
     edges = np.geomspace(low, high, max(1, int(np.ceil(count / _PIECE_POLES))) + 1)
     s = np.concatenate([_piece_seeds(lam, a, c, outer, d, lo, hi)
                         for lo, hi in zip(edges[:-1], edges[1:], strict=True)])
+    active = np.arange(s.size)
     with np.errstate(divide="ignore", invalid="ignore"):
         for _ in range(iterations):
-            step = 1.0 / _characteristic_log_slope(s, lam, outer, d)
-            s = s - step
-            if not np.any(np.abs(step) > 1e-15 * np.abs(s)):    # NaN: landed on a pole
+            step = 1.0 / _characteristic_log_slope(s[active], lam, outer, d)
+            s[active] -= step
+            # an estimate stops once its step is at rounding (NaN: it landed on a pole)
+            active = active[np.abs(step) > 1e-15 * np.abs(s[active])]
+            if not active.size:
                 break
         step = 1.0 / _characteristic_log_slope(s, lam, outer, d)
     converged = np.isfinite(s) & (np.abs(step) <= 1e-12 * np.abs(s))
@@ -1298,6 +1308,8 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     edges = np.geomspace(lower, upper, max(2, int(np.ceil(np.log(upper / lower)
                                                           / np.log(window)))) + 1)
     y_centres = track_mobility(np.sqrt(edges[:-1] * edges[1:]))
+    flat = residues.reshape(-1, 4)
+    shift_factor = (b[:, :, None] * a[:, None, :]).reshape(-1, 4)     # b_kᵀ X a_k = (b_k a_kᵀ)·X
     roots = []
     for w, (fa, fb) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
         centre = np.sqrt(fa * fb)
@@ -1305,22 +1317,17 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         near = ok & (freq >= 0) & (freq <= fb * window)
         if not near.any():
             continue
-        d = ((s0 / (s0 - poles)) @ residues.reshape(-1, 4)).reshape(2, 2) \
-            + inv_mass / s0 + y_centres[w]
-        try:
-            d_inv = np.linalg.inv(d)
-        except np.linalg.LinAlgError:
-            roots.append(np.empty(0, complex))
+        d = ((s0 / (s0 - poles)) @ flat).reshape(2, 2) + inv_mass / s0 + y_centres[w]
+        d_inv = _inv2(d)
+        if not np.all(np.isfinite(d_inv)):
             continue
         # weakly coupled poles (root within a tenth of their half-width of the free pole)
         # stay lumped in D: their coupled poles are the free ones
-        shift = np.abs(poles * np.einsum("ki,ij,kj->k", b, d_inv, a))
+        shift = np.abs(poles * (shift_factor @ d_inv.reshape(4)))
         near &= shift > 0.1 * np.abs(poles.real)
         if not near.any():
-            roots.append(np.empty(0, complex))
             continue
         d = d - ((s0 / (s0 - poles[near]) - 1.0) @ residues[near].reshape(-1, 4)).reshape(2, 2)
-        d_inv = np.linalg.inv(d)
         lam = poles[near]
         # windows overlap by half a window each side: a root whose frozen-track estimate falls
         # just outside its window is still found (duplicates are merged after Newton)
@@ -1328,7 +1335,8 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
         if lam.size > _DIRECT_POLES:
             roots.append(_window_zeros(lam, a[near], b[near], d, low, high))
             continue
-        values = np.linalg.eigvals(np.diag(lam) - b[near] @ d_inv @ (a[near] * lam[:, None]).T)
+        values = np.linalg.eigvals(np.diag(lam) - b[near] @ np.linalg.inv(d)
+                                   @ (a[near] * lam[:, None]).T)
         roots.append(values[(values.imag >= low) & (values.imag < high)])
     if not roots:
         return np.empty(0, complex)
@@ -1349,7 +1357,6 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
             y = y + y_t + z.real[:, None, None] * slope
         return _det2(y, dy)
 
-    flat = residues.reshape(-1, 4)
     s = s[np.isfinite(s)]
     moving = np.ones(s.size, bool)
     for _ in range(iterations):
