@@ -291,6 +291,26 @@ def test_coupled_poles_are_converged_and_each_found_once():
     assert gap.min() > 1e-3
 
 
+def test_roots_found_before_equal_the_pairwise_comparison():
+    """_found_before (neighbours in imaginary part only) against every pair: roots with twins
+    displaced by less, and by more, than their tolerance, equal imaginary parts, and twins
+    with another root between them in imaginary part."""
+    rng = np.random.default_rng(3)
+    s = -rng.uniform(1.0, 100.0, 300) + 1j * rng.uniform(0.0, 1e4, 300)
+    twins = s[:120] + rng.uniform(-2.0, 2.0, 120) * 1e-4 * np.abs(s[:120].real)
+    same = s[120:140].real * 0.5 + 1j * s[120:140].imag
+    # a broad root between a root and its twin in imaginary part: the twin is two behind
+    between = -500.0 + 1j * (s[140:160].imag + 0.5e-4 * np.abs(s[140:160].real))
+    above = s[140:160] + 0.8e-4j * np.abs(s[140:160].real)
+    s = np.concatenate([s, twins, same, between, above])
+    s = s[np.lexsort((s.real, s.imag))]
+    tolerance = 1e-4 * np.abs(s.real)
+    close = np.abs(s[:, None] - s[None, :]) <= tolerance[:, None]
+    expected = np.tril(close, -1).any(axis=1)
+    assert 20 < expected.sum() < 120
+    np.testing.assert_array_equal(ia._found_before(s, tolerance), expected)
+
+
 def _ring_response(ring, mob, rule, band_set, speed, keep_modal=False, models=None):
     wl = bands.third_octave_bands(0.005, 2.0, reference=1.0)
     ms = 1e-12 * (wl["centre"] / 0.1) ** 2

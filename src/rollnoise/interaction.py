@@ -1272,6 +1272,19 @@ def _wheel_sums(z: np.ndarray, poles: np.ndarray, flat: np.ndarray, chunk: int =
     return y.reshape(-1, 2, 2), dy.reshape(-1, 2, 2)
 
 
+def _found_before(s: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
+    """Whether each of the roots ``s`` (sorted by imaginary part) lies within its
+    ``tolerance`` of an earlier one: only the earlier roots within that tolerance in
+    imaginary part are compared."""
+    first = np.searchsorted(s.imag, s.imag - tolerance, side="left")
+    behind = np.arange(s.size) - first
+    twin = np.zeros(s.size, bool)
+    for k in range(1, behind.max(initial=0) + 1):
+        j = np.flatnonzero(behind >= k)
+        twin[j[np.abs(s[j] - s[j - k]) <= tolerance[j]]] = True
+    return twin
+
+
 def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upper: float,
                   window: float = 2.0 ** (1.0 / 3.0), iterations: int = 30) -> np.ndarray:
     """Poles (rad/s) of the wheel coupled to rail and contact in [lower, upper] (Hz): the
@@ -1387,5 +1400,4 @@ def coupled_poles(mob: xr.Dataset, model: str, track_mobility, lower: float, upp
     s = s[np.isfinite(s) & (s.real < 0) & (s.imag >= 2 * np.pi * lower)
           & (s.imag <= 2 * np.pi * upper)]
     s = s[np.lexsort((s.real, s.imag))]
-    twin = np.abs(s[:, None] - s[None, :]) <= _ROOT_MERGE * np.abs(s.real)[:, None]
-    return s[~np.tril(twin, -1).any(axis=1)]
+    return s[~_found_before(s, _ROOT_MERGE * np.abs(s.real))]
