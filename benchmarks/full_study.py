@@ -14,6 +14,11 @@ expensive rules (summed over their jobs), what the response jobs spend before th
 (start-up CPU: interpreter, Snakemake's preamble, imports; reading) against computing and
 writing (their log lines), and the largest peak RSS. Not part of `make bench`
 (it takes minutes).
+
+The machine's speed is printed before and after the run: the CPU time of a fixed loop
+(:func:`host_speed`: sixty 400 × 400 matrix products with tanh and three million Python
+integer operations, one thread). On a shared virtual machine it varies by up to 1.8× within
+an hour, and the study's wall time with it; compare runs by this number, not by the clock.
 """
 
 from __future__ import annotations
@@ -96,6 +101,22 @@ def peak_rss(workdir: Path) -> list[tuple[float, str]]:
     return sorted(out, reverse=True)
 
 
+def host_speed() -> float:
+    """CPU seconds of a fixed loop of numpy and plain-Python work (one BLAS thread): the
+    machine's speed at the time, to compare wall times measured at different times."""
+    code = ("import time, numpy as np\n"
+            "t = time.process_time()\n"
+            "a = np.random.default_rng(0).standard_normal((400, 400))\n"
+            "for _ in range(60): a = np.tanh(a @ a / 400.0)\n"
+            "s = 0\n"
+            "for i in range(3_000_000): s += i * i\n"
+            "print(time.process_time() - t)\n")
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, check=True)
+    return float(out.stdout)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="use config/quick.yaml")
@@ -117,13 +138,15 @@ def main() -> int:
     env = {**os.environ, "PYTHONPATH": str(clone / "src"), "MPLBACKEND": "Agg"}
     cmd = [sys.executable, "-m", "snakemake", "--cores", str(args.cores), "--configfile", config]
     load = os.getloadavg()[0]
+    before = host_speed()
     print(f"commit {commit}; {' '.join(cmd[2:])} in {clone}; load average {load:.1f} on "
-          f"{os.cpu_count()} cores", flush=True)
+          f"{os.cpu_count()} cores; host speed {before:.2f} CPU-s (fixed loop)", flush=True)
+    earlier = resource.getrusage(resource.RUSAGE_CHILDREN)  # git and the loop so far
     start = time.perf_counter()
     run = subprocess.run(cmd, cwd=clone, env=env, capture_output=True, text=True)
     total = time.perf_counter() - start
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)   # Snakemake and all its jobs
-    cpu = usage.ru_utime + usage.ru_stime
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)   # + Snakemake and all its jobs
+    cpu = (usage.ru_utime + usage.ru_stime) - (earlier.ru_utime + earlier.ru_stime)
     if run.returncode != 0:
         print(run.stderr[-4000:])
         print(f"snakemake failed after {total:.0f} s (clone kept: {clone})")
@@ -136,7 +159,8 @@ def main() -> int:
     ranked = sorted(per_rule.items(), key=lambda item: -sum(item[1]))
     size = sum(p.stat().st_size for p in (clone / "results").rglob("*") if p.is_file())
     print(f"total {total:.0f} s wall ({total / 60:.1f} min), {cpu:.0f} CPU-s, for {len(jobs)} "
-          f"jobs; results/ {size / 1e6:.0f} MB; load average at the end {os.getloadavg()[0]:.1f}")
+          f"jobs; results/ {size / 1e6:.0f} MB; load average at the end {os.getloadavg()[0]:.1f}; "
+          f"host speed {before:.2f} CPU-s before, {host_speed():.2f} after")
     print("five most expensive rules (job wall time summed over jobs, Snakemake log):")
     for rule, times in ranked[:5]:
         print(f"  {rule:40s} {sum(times):8.0f} s  ({len(times)} jobs, longest {max(times):.0f} s)")
