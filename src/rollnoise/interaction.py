@@ -1246,9 +1246,7 @@ def _window_zeros(lam, a, b, d, low: float, high: float, iterations: int = 50) -
     converged &= gap[np.arange(s.size), nearest] >= 1e-6 * np.abs(lam[nearest].real)
     s = s[converged & (s.imag >= low) & (s.imag < high)]
     s = s[np.argsort(s.imag)]
-    distinct = np.ones(s.size, bool)
-    distinct[1:] = np.abs(np.diff(s)) > 1e-10 * np.abs(s[1:])
-    return s[distinct]
+    return s[~_found_before(s, 1e-10 * np.abs(s))]
 
 
 def _wheel_sums(z: np.ndarray, poles: np.ndarray, flat: np.ndarray, chunk: int = 16):
