@@ -45,16 +45,22 @@ def load_yaml(path: str | os.PathLike) -> dict:
     modification time, size), so a file is parsed once per version, and each caller gets its
     own copy."""
     path = Path(path)
+    data = _cached_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of keys at the top level")
+    return copy.deepcopy(data)
+
+
+def _cached_yaml(path: Path):
+    """The parsed content of the YAML file ``path``, shared by every caller (not a copy), with
+    an error naming the file if it is missing or not YAML."""
     try:
         stat = path.stat()
-        data = _parsed_yaml(str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+        return _parsed_yaml(str(path.resolve()), stat.st_mtime_ns, stat.st_size)
     except FileNotFoundError:
         raise ConfigError(f"{path}: file not found") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{path}: not valid YAML ({exc})") from None
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping of keys at the top level")
-    return copy.deepcopy(data)
 
 
 @functools.lru_cache(maxsize=256)
@@ -208,11 +214,7 @@ def wheelset_wheel(config: Mapping) -> str | None:
 def _profile_kind(path: Path):
     """The ``kind`` of a wheel profile file, without the copy of the whole profile that
     :func:`load_yaml` gives each caller (the rules' input functions ask for every job)."""
-    stat = path.stat()
-    try:
-        data = _parsed_yaml(str(path.resolve()), stat.st_mtime_ns, stat.st_size)
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+    data = _cached_yaml(path)
     return data.get("kind") if isinstance(data, dict) else None
 
 
