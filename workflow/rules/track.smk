@@ -31,7 +31,7 @@ rule contact_filter:
         "logs/contact_filter.log",
     threads: 2  # the 2-D DPRS realisations run in parallel processes (dprs_2d_filter workers)
     # a two-core job waits for two free cores, and every response job needs this one: without
-    # priority it ran only when no one-core job was left, with one core idle before it
+    # priority it would wait until no one-core job is left, with one core idle meanwhile
     priority: 10
     # no benchmark directive: Snakemake forbids it on cached rules; the log records time and memory
     cache: True
