@@ -5,7 +5,7 @@ curve, per band, with its sensitivities and convergence; the numbers of docs/val
 
 Prints per band (2-100 mm): the two-dimensional nonlinear DPRS of the default configuration,
 its small-roughness limit, the same with full lateral correlation (alpha = 0) and alpha = 1,
-with the roughness raised by 10 dB, at 25 kN, the former default (linear DPRS, Hertz
+with the roughness raised by 10 dB, at 25 kN, the linear DPRS (method dprs_linear: Hertz
 pressure, fully correlated), and the CNOSSOS-EU values; then rms and maximum differences,
 convergence (realisations, grid, record length) and the runtime of the default.
 """
@@ -46,7 +46,7 @@ def main():
         "alpha=1": dataset(CASE, coherence_decay=1.0).dprs2d_db,
         "rough.+10dB": dataset(CASE, louder).dprs2d_db,
         "25 kN": dataset(dict(CASE, load=2.5e4)).dprs2d_db,
-        "former lin.": base.dprs_linear_db,
+        "linear DPRS": base.dprs_linear_db,
     }
     ref = base.cnossos_db
     band = (base.wavelength_band >= 2e-3) & (base.wavelength_band <= 0.1) & np.isfinite(ref)

@@ -434,8 +434,8 @@ def test_contact_filter_bad_table_names_file_key_and_row(tmp_path):
 
 
 def test_contact_filter_bad_config_names_key():
-    with pytest.raises(ConfigError, match="c.yaml: contact.filter.method = 'dprs' no longer "
-                                          "exists.*dprs_linear.*dprs_2d"):
+    with pytest.raises(ConfigError, match="c.yaml: contact.filter.method = 'dprs' does not "
+                                          "say which DPRS filter.*dprs_linear.*dprs_2d"):
         cf.check_contact_filter(_small_params(method="dprs"), "c.yaml")
     params = _small_params(lateral_correlation="isotropic", correlation_length=None)
     with pytest.raises(ConfigError, match="c.yaml: contact.filter.correlation_length"):

@@ -76,8 +76,8 @@ def check_contact_filter(params: Mapping, source: str = "config",
     method = filt.get("method")
     if method == "dprs":
         raise ConfigError(
-            f"{source}: contact.filter.method = 'dprs' no longer exists: it was the linear, "
-            "small-roughness limit; use 'dprs_linear' for it, or 'dprs_2d' for the "
+            f"{source}: contact.filter.method = 'dprs' does not say which DPRS filter: use "
+            "'dprs_linear' for the linear, small-roughness limit, or 'dprs_2d' for the "
             "two-dimensional nonlinear DPRS filter (the default)")
     if method not in METHODS:
         raise ConfigError(f"{source}: contact.filter.method = {method!r}; use one of {METHODS}")

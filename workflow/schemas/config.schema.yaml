@@ -198,7 +198,7 @@ properties:
         description: contact filter |H|^2 per wavelength band (rollnoise.contact_filter)
         required: [method, lateral_correlation, grid, dprs_2d]
         properties:
-          method: {enum: [dprs_2d, dprs_linear, analytic, table, dprs], description: "contact filter applied by the response stage: dprs_2d (two-dimensional nonlinear DPRS), dprs_linear (small-roughness limit of a Hertz-pressure-weighted bed), analytic (3(sin q - q cos q)/q^3), table (CSV); the former name dprs is rejected with advice"}
+          method: {enum: [dprs_2d, dprs_linear, analytic, table, dprs], description: "contact filter applied by the response stage: dprs_2d (two-dimensional nonlinear DPRS), dprs_linear (small-roughness limit of a Hertz-pressure-weighted bed), analytic (3(sin q - q cos q)/q^3), table (CSV); dprs alone names no method and is rejected with advice"}
           table: {type: ["string", "null"], default: null, description: "CSV wavelength_m,filter_db (dB per wavelength) for method table"}
           table_extrapolation: {enum: [constant, none], default: constant, description: "outside the table's wavelengths: end values held, or an error"}
           lateral_correlation: {enum: [fully_correlated, isotropic], description: lateral roughness correlation of the dprs_linear filter}
