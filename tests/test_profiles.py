@@ -5,6 +5,8 @@ local background process and records the resources it was given."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 import yaml
 
@@ -49,6 +51,31 @@ def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
         want = {**slurm["default-resources"], **slurm.get("set-resources", {}).get(rule, {})}
         assert (mem_mb, runtime) == (want["mem_mb"], want["runtime"]), rule
     assert submitted["matrices"][0] > submitted["mesh"][0]
+
+
+def _rule_threads() -> dict[str, int]:
+    """The ``threads:`` of every rule in workflow/rules (the rules that run worker processes)."""
+    out = {}
+    for path in sorted((ROOT / "workflow/rules").glob("*.smk")):
+        rule = None
+        for line in path.read_text().splitlines():
+            if m := re.match(r"^rule (\w+):", line):
+                rule = m.group(1)
+            elif (m := re.match(r"^\s+threads:\s*(\d+)", line)) and rule:
+                out[rule] = int(m.group(1))
+    return out
+
+
+def test_slurm_profile_requests_the_threads_of_the_multi_process_rules():
+    """The SLURM executor requests cpus_per_task where the profile gives one, else the rule's
+    threads: no default and no rule setting may put a rule's worker processes on fewer CPUs."""
+    threads = _rule_threads()
+    assert {"modes", "radiation", "rail_radiation", "contact_filter"} <= set(threads), threads
+    slurm = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
+    default = slurm.get("default-resources", {}).get("cpus_per_task")
+    for rule, count in threads.items():
+        given = slurm.get("set-resources", {}).get(rule, {}).get("cpus_per_task", default)
+        assert given is None or given >= count, (rule, given, count)
 
 
 @pytest.mark.workflow
