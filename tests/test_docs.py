@@ -69,6 +69,24 @@ def missing_citations(path: Path, root: Path = ROOT) -> list[str]:
             if not (root / p).exists()]
 
 
+TABLE_ROW = re.compile(r"^\|.*\|\s*$")
+SEPARATOR = re.compile(r"^\|(\s*:?-+:?\s*\|)+\s*$")
+
+
+def headless_tables(path: Path, root: Path = ROOT) -> list[str]:
+    """Markdown tables of ``path`` whose second row is not the header separator (rows cut off
+    from their header render as text)."""
+    lines = FENCE.sub(lambda m: "\n" * m.group(0).count("\n"), path.read_text()).split("\n")
+    bad = []
+    for i, line in enumerate(lines):
+        if not TABLE_ROW.match(line) or (i > 0 and TABLE_ROW.match(lines[i - 1])):
+            continue                                   # not the first row of a table
+        second = lines[i + 1] if i + 1 < len(lines) else ""
+        if not SEPARATOR.match(second):
+            bad.append(f"{path.relative_to(root)}:{i + 1}: table without a header row")
+    return bad
+
+
 def test_doc_files_found():
     names = {p.relative_to(ROOT).as_posix() for p in doc_files()}
     assert {"README.md", "docs/architecture.md", "docs/physics.md", "docs/bem.md",
@@ -79,6 +97,19 @@ def test_doc_files_found():
 def test_links_and_cited_paths_exist(path):
     problems = broken_links(path) + missing_citations(path)
     assert not problems, "\n".join(problems)
+
+
+@pytest.mark.parametrize("path", doc_files(), ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_tables_have_a_header_row(path):
+    problems = headless_tables(path)
+    assert not problems, "\n".join(problems)
+
+
+def test_table_check_fails_on_rows_cut_off_from_their_header(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("| a | b |\n|---|:-:|\n| 1 | 2 |\n\n## Section\ntext |v| x\n"
+                    "| 3 | 4 |\n| 5 | 6 |\n```\n| in | fence |\n```\n")
+    assert headless_tables(page, tmp_path) == ["page.md:7: table without a header row"]
 
 
 def test_checks_fail_on_a_broken_link_and_a_missing_path(tmp_path):
