@@ -1,8 +1,20 @@
-"""rollnoise.codedeps: the module closure behind the workflow's code inputs."""
+"""rollnoise.codedeps: the module closure behind the workflow's code inputs, and the
+library's bytecode written before the jobs."""
+
+import importlib.util
+import os
+from pathlib import Path
 
 import pytest
 
-from rollnoise.codedeps import imported_modules, module_closure, script_files, script_modules
+from rollnoise.codedeps import (
+    compile_bytecode,
+    imported_modules,
+    module_closure,
+    script_files,
+    script_modules,
+)
+from workflow_helpers import TINY, copy_repo, snakemake
 
 
 def test_import_forms():
@@ -95,3 +107,42 @@ def test_subpackages_and_scripts(tmp_path):
     assert script_files(script, pkg)[-1] == str(pkg / "plots/track.py")
     (tmp_path / "plain.py").write_text("import numpy\n")
     assert script_modules(tmp_path / "plain.py", pkg) == []
+
+
+def _current_bytecode(module: Path) -> bool:
+    """Whether ``module`` has bytecode that an import would use: the source's mtime and size
+    in the header of its ``__pycache__`` file (timestamp invalidation)."""
+    cached = Path(importlib.util.cache_from_source(str(module)))
+    if not cached.exists():
+        return False
+    header, stat = cached.read_bytes()[:16], module.stat()
+    return (int.from_bytes(header[8:12], "little") == int(stat.st_mtime) & 0xFFFFFFFF
+            and int.from_bytes(header[12:16], "little") == stat.st_size & 0xFFFFFFFF)
+
+
+def test_compile_bytecode_writes_missing_and_stale_bytecode(tmp_path):
+    package = tmp_path / "pkg"
+    (package / "sub").mkdir(parents=True)
+    modules = [package / "__init__.py", package / "a.py", package / "sub" / "b.py"]
+    for module in modules:
+        module.write_text("X = 1\n")
+    assert not any(_current_bytecode(m) for m in modules)
+    assert compile_bytecode(package)
+    assert all(_current_bytecode(m) for m in modules)
+    modules[1].write_text("X = 22\n")                       # edited: its bytecode is stale
+    os.utime(modules[1], (1e9, 1e9))
+    assert not _current_bytecode(modules[1])
+    assert compile_bytecode(package)
+    assert all(_current_bytecode(m) for m in modules)
+    (package / "bad.py").write_text("def (\n")
+    assert not compile_bytecode(package)                   # a syntax error is reported
+
+
+def test_workflow_compiles_the_library_where_imports_write_no_bytecode(tmp_path):
+    """With PYTHONDONTWRITEBYTECODE set, loading the workflow (a dry run) leaves every module
+    of the copy's package with current bytecode, so the jobs do not compile it again."""
+    repo = copy_repo(tmp_path / "repo")
+    modules = sorted((repo / "src" / "rollnoise").rglob("*.py"))
+    assert modules and not any(_current_bytecode(m) for m in modules)
+    snakemake(repo, "-n", "--configfile", TINY, PYTHONDONTWRITEBYTECODE="1")
+    assert [m for m in modules if not _current_bytecode(m)] == []

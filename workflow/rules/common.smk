@@ -2,7 +2,7 @@
 # and the list of final outputs of the study.
 import os
 
-from rollnoise.codedeps import script_files
+from rollnoise.codedeps import compile_bytecode, script_files
 from rollnoise.config import (check_config, own_radiation, radiation_wheel,
                               rigid_body_mesh_wheel)
 from rollnoise.slices import SLICES
@@ -19,6 +19,7 @@ CONFIG_SOURCE = str(CONFIG_SOURCES)  # CONFIG_SOURCES (Snakefile): the merged co
 check_config(config, source=CONFIG_SOURCES)
 check_track_stage_config(config, source=CONFIG_SOURCE)
 check_rail_radiation(config, source=CONFIG_SOURCES.where(["rail_radiation"]))
+compile_bytecode()  # the jobs' interpreters read it instead of compiling the library
 
 
 # every wildcard of the workflow: one path component each (keeps the rules unambiguous)
