@@ -168,7 +168,7 @@ def compile_bytecode(package_dir: str | os.PathLike | None = None) -> bool:
 
     Each job is a new interpreter. Where imports write no bytecode (PYTHONDONTWRITEBYTECODE,
     set in many container images), every job would compile from source each rollnoise module
-    it imports: about 0.14 CPU-s of a response job's 1 s start-up. Compiled once before the
+    it imports: about a tenth of a response job's 1 s start-up. Compiled once before the
     jobs, they read it. A package directory that cannot be written is left as it is. Returns
     whether every module compiled."""
     import compileall
