@@ -31,6 +31,22 @@ def test_complex_and_sparse_pattern_round_trip_bit_identical(tmp_path):
         np.testing.assert_array_equal(plain["H"].values, ds["H"].values)
 
 
+def test_a_variable_whose_encoding_declines_zlib_is_stored_uncompressed(tmp_path):
+    import netCDF4
+
+    rng = np.random.default_rng(2)
+    values = rng.standard_normal((40, 50)) + 1j * rng.standard_normal((40, 50))
+    ds = _labelled(xr.Dataset({"plain": (("a", "b"), values), "packed": (("a", "b"), values)}))
+    ds["plain"].encoding["zlib"] = False
+    path = datasets.write(ds, tmp_path / "x.nc")
+    with netCDF4.Dataset(path) as nc:
+        assert not nc["plain"].filters()["zlib"]
+        assert nc["packed"].filters()["zlib"]
+    back = datasets.read(path)
+    for v in ("plain", "packed"):
+        np.testing.assert_array_equal(back[v].values, values)
+
+
 def test_provenance_attributes(tmp_path):
     src = tmp_path / "in.txt"
     src.write_text("hello")

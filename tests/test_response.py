@@ -215,6 +215,47 @@ def test_modal_radiation_equals_eq36_when_r_is_the_gram_form(ring):
                                eff["sound_power"].sum("component").values, rtol=1e-10)
 
 
+def test_modal_cross_spectra_hold_the_modes_below_fmax_and_give_the_mean_squares(ring):
+    """With the third mode of n >= 2 above fmax, the packed cross-spectra hold the upper
+    triangle of the modes each n keeps; completed to Hermitian matrices
+    (:func:`ia.cross_spectrum_matrices`) they give ⟨v²⟩ = tr(Γ M) of every model, n, band
+    and component, and with R_n the Gram form the modal power equals eq. (36)."""
+    flagged = ring.copy(deep=True)
+    below = np.ones((ring.sizes["n"], ring.sizes["mode"]), np.int8)
+    below[2:, 2] = 0
+    flagged["below_fmax"] = (("n", "mode"), below)
+    resp = _responses(flagged, 200.0, RNG.uniform(0.5, 2, FREQ.size) * 1e-12, FREQ,
+                      keep_modal=True)
+    packed = resp["modal_velocity_cross_spectrum"]
+    pairs = {(int(n), int(i), int(j)) for n, i, j in zip(
+        packed["pair_n"].values, packed["pair_mode"].values, packed["pair_mode2"].values,
+        strict=True)}
+    kept = {na: np.flatnonzero(below[na]) for na in range(N_MAX + 1)}
+    assert pairs == {(na, i, j) for na, keep in kept.items() for i in keep for j in keep
+                     if i <= j}
+    m = ia.cross_spectrum_matrices(resp)
+    np.testing.assert_array_equal(m.values, np.conj(m.values.swapaxes(-1, -2)))
+    assert np.all(m.sel(n=[2, 3, 4], mode=2).values == 0)
+    for c in ia.COMPONENTS:
+        gram = flagged[f"surface_gram_{c}"].transpose("n", "mode", "mode2").values
+        trace = np.einsum("nij,knbji->knb", gram, m.values).real
+        got = resp["mean_square_velocity"].sel(component=c).transpose("model", "n", "band")
+        np.testing.assert_allclose(trace, got.values, rtol=1e-9,
+                                   atol=1e-12 * float(got.max()))
+    centres = resp["band_centre"].values
+    sigma = RNG.uniform(0.1, 1.0, (N_MAX + 1, centres.size))
+    rad = _radiation(N_MAX, centres, sigma, sigma)
+    gram = (flagged["surface_gram_radial"] + flagged["surface_gram_axial"]).values
+    rad["radiation_resistance"] = (("n", "frequency", "mode", "mode2"),
+                                   (1.2 * 343 * 0.4 * sigma[:, :, None, None] * gram[:, None]
+                                    / 2).astype(complex))
+    eff = sw.swl_dataset([resp], rad, {"model": "efficiency"}, FREQ_PARAMS,
+                         areas={"radial": 0.4, "axial": 0.4})
+    mod = sw.swl_dataset([resp], rad, {"model": "modal"}, FREQ_PARAMS)
+    np.testing.assert_allclose(mod["sound_power"].sum("component").values,
+                               eff["sound_power"].sum("component").values, rtol=1e-10)
+
+
 def test_tiny_study_outputs_finite(ring):
     speeds = [80.0, 350.0]
     density = np.full(FREQ.size, 1e-12)

@@ -143,10 +143,12 @@ def check_finite(ds: xr.Dataset, name: str = "dataset") -> None:
 
 
 def _encoding(ds: xr.Dataset) -> dict:
+    """zlib for every numeric array, except where the variable's own encoding says
+    ``zlib: False`` (values that do not compress)."""
     enc = {}
     for var in ds.variables:
         kind = ds[var].dtype.kind
-        if kind in "fciub" and ds[var].ndim > 0:
+        if kind in "fciub" and ds[var].ndim > 0 and ds[var].encoding.get("zlib", True):
             enc[var] = {"zlib": True, "complevel": 4}
         if kind == "f":
             enc.setdefault(var, {})["_FillValue"] = None

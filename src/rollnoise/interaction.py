@@ -417,7 +417,10 @@ def _harmonic_sums(term_of, signed, n_abs) -> tuple[np.ndarray, np.ndarray, list
 
 
 def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surface_weights,
-                  keep_modal: bool) -> GroupKernel:
+                  keep_modal: bool, modal_modes: Mapping[int, np.ndarray] | None = None
+                  ) -> GroupKernel:
+    """:class:`GroupKernel` of ``model``; with ``keep_modal`` its right residues, of the modes
+    ``modal_modes[|n|]`` only (the others' columns are zero; None: every mode)."""
     terms = _active_terms(mob, model, signed)
     blocks, block_of = _distinct([t[0] for t in terms], np.array_equal)   # distinct pole sets
     block_contact = [sum(t[3] for t, b in zip(terms, block_of, strict=True) if b == i)
@@ -427,7 +430,10 @@ def _group_kernel(mob: xr.Dataset, model: str, signed, n_abs, projection, surfac
         proj = projection[abs(n)]
         if n < 0:                                     # point shapes of −n: conjugate
             proj = np.concatenate([proj[:, :-2], np.conj(proj[:, -2:])], axis=1)
-        responses.append((b, left.T, right @ proj, right if keep_modal else None))
+        modal = None
+        if keep_modal:
+            modal = right if modal_modes is None else right[:, modal_modes[abs(n)]]
+        responses.append((b, left.T, right @ proj, modal))
     distinct, term_of = _distinct(responses, lambda u, v: u[0] == v[0] and all(
         np.array_equal(x, y) for x, y in zip(u[1:3], v[1:3], strict=True)))
     starts = np.cumsum([0] + [p.shape[-1] for p in blocks])
@@ -714,9 +720,10 @@ def _harmonic_power(kern: GroupKernel, q, power, coherent: bool) -> np.ndarray:
 
 def _accumulate_modal(target, kern: GroupKernel, h, signed, n_abs, g, f, weights,
                       offsets, coherent: bool):
-    """Band cross-spectral matrices of the modal velocities (|n|, band, mode, mode) of one
-    model (eqs. 33/35 combinations, frame shift as in the mean squares); ``weights[k]``: the
-    chunk's band weights of signed harmonic k (shifted for the rotating-frame model)."""
+    """Band cross-spectral matrices of the modal velocities of one model, ``target[j]``
+    (band, mode, mode) over the modes of |n| = ``n_abs[j]`` that the model holds (eqs. 33/35
+    combinations, frame shift as in the mean squares); ``weights[k]``: the chunk's
+    :func:`band_nodes` for signed harmonic k (shifted for the rotating-frame model)."""
     for j, na in enumerate(n_abs):
         pair = [k for k, n in enumerate(signed) if abs(n) == na]
         hs = [h[kern.term_of[k]] for k in pair]
@@ -749,8 +756,10 @@ class BandResults:
     [with roughness, per unit roughness] axis of ``ms`` and ``point``: ``ms`` (2, model, |n|,
     band, component), ``point`` (2, model, |n|, band, point), ``force`` and
     ``force_transfer`` (model, band, direction), ``rail`` (model, band, 2 or 3) or None,
-    ``modal`` (model, |n|, band, mode, mode) or None; ``band_in_grid`` (band,), ``nodes``
-    (model,) the size of the rule each model was integrated on, ``kind`` the rule's kind."""
+    ``modal`` per |n| the band cross-spectral matrices (model, band, mode, mode) of the modes
+    ``modal_modes[j]`` (indices into the mode axis; those the models hold), or None;
+    ``band_in_grid`` (band,), ``nodes`` (model,) the size of the rule each model was
+    integrated on, ``kind`` the rule's kind."""
 
     models: list
     n_abs: list
@@ -764,6 +773,7 @@ class BandResults:
     band_in_grid: np.ndarray
     nodes: np.ndarray
     kind: str
+    modal_modes: list | None = None
 
 
 def merged_results(parts: Sequence[BandResults], models: Sequence[str]) -> BandResults:
@@ -775,7 +785,10 @@ def merged_results(parts: Sequence[BandResults], models: Sequence[str]) -> BandR
                 and np.array_equal(p.band_set["nominal"], first.band_set["nominal"])
                 and np.array_equal(p.band_in_grid, first.band_in_grid)
                 and (p.rail is None) == (first.rail is None)
-                and (p.modal is None) == (first.modal is None)):
+                and (p.modal is None) == (first.modal is None)
+                and (p.modal is None or all(np.array_equal(a, b) for a, b in
+                                            zip(p.modal_modes, first.modal_modes,
+                                                strict=True)))):
             raise ValueError("response: model groups integrated on different bands or "
                              "harmonics cannot be merged")
     where = {m: (k, i) for k, p in enumerate(parts) for i, m in enumerate(p.models)}
@@ -788,10 +801,12 @@ def merged_results(parts: Sequence[BandResults], models: Sequence[str]) -> BandR
         return np.stack([np.take(a, i, axis=axis) for a, (_, i) in
                          zip(arrays, take, strict=True)], axis=axis)
 
+    modal = None if first.modal is None else [
+        np.stack([parts[k].modal[j][i] for k, i in take]) for j in range(len(first.n_abs))]
     return BandResults(list(models), first.n_abs, first.band_set, stacked("ms", 1),
                        stacked("point", 1), stacked("force"), stacked("force_transfer"),
-                       stacked("rail"), stacked("modal"), first.band_in_grid,
-                       stacked("nodes"), first.kind)
+                       stacked("rail"), modal, first.band_in_grid,
+                       stacked("nodes"), first.kind, first.modal_modes)
 
 
 def band_results(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contact,
@@ -851,7 +866,12 @@ def band_results(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contac
     rail = None if rail_integral is None else np.zeros((nm, nb, np.shape(rail_integral)[-1]))
     if rail is not None and np.shape(rail_integral) not in ((nf, 2), (nf, 3)):
         raise ValueError(f"rail_integral must be (node, 2 or 3) on the {nf} response nodes")
-    modal = np.zeros((nm, nn, nb, nmode, nmode), complex) if keep_modal else None
+    modal_modes = modal = None
+    if keep_modal:                   # per |n| the modes the models hold, (model, band, a, a)
+        modal_modes = {n: (rotation.active_modes(modes, n) if "pole_count" in mob
+                           else np.arange(nmode)) for n in n_abs}
+        modal = [np.zeros((nm, nb, modal_modes[n].size, modal_modes[n].size), complex)
+                 for n in n_abs]
     projection, surface_weights = _projections(out, n_abs)
     inv_mass = mob["rigid_body_inverse_mass"].values.reshape(4)
     index = {m: i for i, m in enumerate(models)}
@@ -869,7 +889,7 @@ def band_results(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contac
     harmonic_index = [n_abs.index(abs(n)) for n in signed]
     for group in _model_groups(mob, models):
         kern = _group_kernel(mob, group[0], signed, n_abs, projection, surface_weights,
-                             keep_modal)
+                             keep_modal, modal_modes)
         offsets = {m: model_rows(mob, "velocity_frequency_offset", m, signed) for m in group}
         # shifted band assignment (rotating-frame models): the shift of each signed n (Hz)
         shifted = {m: [o / (2 * np.pi) for o in offsets[m]] for m in group
@@ -880,6 +900,7 @@ def band_results(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contac
             f = frequency[sl]
             g = density[sl]
             w0 = band_matrix(0.0, sl)
+            nodes0 = None                      # band_nodes(w0), once per chunk
             f2 = np.abs(fc) ** 2
             if rail is not None:     # ∫⟨v²⟩dx = ω²|F|²∫|α|²dx per direction (rollnoise.rail)
                 drive = f2 if rail.shape[-1] == 2 else f2[:, [0, 1, 0]]   # sleepers: vertical
@@ -915,13 +936,17 @@ def band_results(mob: xr.Dataset, modes: xr.Dataset, frequency, y_rail, y_contac
                         ms[:, i, j] += per[:, k, :, :2]
                         point[:, i, j] += per[:, k, :, 2:]
                 if keep_modal:
-                    weights = ([band_matrix(w, sl) for w in shifted[m]] if m in shifted
-                               else [w0] * len(signed))
-                    _accumulate_modal(modal[i], kern, h, signed, n_abs, g, f, weights,
-                                      offsets[m], coherent)
+                    if m in shifted:
+                        weights = [band_nodes(band_matrix(w, sl)) for w in shifted[m]]
+                    else:
+                        nodes0 = band_nodes(w0) if nodes0 is None else nodes0
+                        weights = [nodes0] * len(signed)
+                    _accumulate_modal([block[i] for block in modal], kern, h, signed, n_abs,
+                                      g, f, weights, offsets[m], coherent)
     return BandResults(list(models), n_abs, band_set, ms, point, force, force_transfer, rail,
                        modal, quad.bands_covered(lower, upper).astype(np.int8),
-                       np.full(nm, quad.size), quad.kind)
+                       np.full(nm, quad.size), quad.kind,
+                       None if modal_modes is None else [modal_modes[n] for n in n_abs])
 
 
 def _shifted_band_sums(quad: quadrature.Quadrature, lower, upper, shifts, sl, values,
@@ -942,19 +967,24 @@ def _shifted_band_sums(quad: quadrature.Quadrature, lower, upper, shifts, sl, va
     return out.reshape(len(shifts), lower.size, -1)
 
 
-def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, w):
-    """target[b] += Σ_f w[b, f] g_f h_f h_fᴴ (band cross-spectral matrices, mode × mode);
-    ``w`` (band, node): a dense array or a scipy.sparse CSR matrix."""
-    dense = isinstance(w, np.ndarray)
-    for b in range(w.shape[0]):
-        if dense:
-            cols = np.flatnonzero(w[b])
-            data = w[b, cols]
-        else:
-            lo, hi = w.indptr[b], w.indptr[b + 1]
-            cols, data = w.indices[lo:hi], w.data[lo:hi]
-        if cols.size == 0:
-            continue
+def band_nodes(w) -> list[tuple[int, np.ndarray, np.ndarray]]:
+    """(band, nodes, weights) of every band with nodes in the weights ``w`` (band, node): a
+    dense array or a scipy.sparse CSR matrix. A chunk of consecutive nodes of the adaptive
+    rule touches one or two bands."""
+    if isinstance(w, np.ndarray):
+        return [(b, cols, w[b, cols]) for b in np.flatnonzero(w.any(axis=1))
+                for cols in [np.flatnonzero(w[b])]]
+    out = []
+    for b in np.flatnonzero(np.diff(w.indptr)):
+        lo, hi = w.indptr[b], w.indptr[b + 1]
+        out.append((b, w.indices[lo:hi], w.data[lo:hi]))
+    return out
+
+
+def _accumulate_cross(target: np.ndarray, h: np.ndarray, g: np.ndarray, nodes):
+    """target[b] += Σ_f w[b, f] g_f h_f h_fᴴ (band cross-spectral matrices, mode × mode) over
+    the chunk's :func:`band_nodes` ``nodes``."""
+    for b, cols, data in nodes:
         a = h[cols] * np.sqrt(data * g[cols])[:, None]
         target[b] += a.T @ a.conj()
 
@@ -1010,12 +1040,18 @@ def results_dataset(res: BandResults, out: WheelOutputs, mob: xr.Dataset) -> xr.
         "units": "N2 m-2 Hz", "long_name": "contact_force per unit roughness density "
         "(G_r = 1 m2/Hz over the band; eq. 30)"})
     if modal is not None:
-        data["modal_velocity_cross_spectrum"] = (
-            ("model", "n", "band", "mode", "mode2"), modal, {
-                "units": "kg-1 m2 s-2", "long_name": "band cross-spectral matrix M of modal "
-                "velocities, ±n combined: <v2> = tr(Gram M), W = 2 Re tr(R_n M)"})
-        coords.update(mode=mob["mode"].values, mode2=mob["mode"].values)
+        packed, pair_coords = packed_cross_spectra(modal, res.modal_modes, n_abs,
+                                                   mob["mode"].values)
+        data["modal_velocity_cross_spectrum"] = (("model", "band", "pair"), packed, {
+            "units": "kg-1 m2 s-2", "long_name": "band cross-spectral matrix M of modal "
+            "velocities, ±n combined (<v2> = tr(Gram M), W = 2 Re tr(R_n M)): the element "
+            "(pair_mode, pair_mode2) of M for |n| = pair_n, upper triangle (pair_mode <= "
+            "pair_mode2) of the modes the model holds; M is Hermitian and zero elsewhere "
+            "(rollnoise.interaction.cross_spectrum_matrices)"})
+        coords.update(pair_coords)
     ds = xr.Dataset({**data, **extra}, coords=coords)      # one merge, not one per variable
+    if modal is not None:            # the stored values do not compress (zeros are not stored)
+        ds["modal_velocity_cross_spectrum"].encoding["zlib"] = False
     ds.attrs.update(
         speed_kmh=float(mob.attrs.get("speed_kmh", np.nan)),
         omega=float(mob.attrs.get("omega", np.nan)),
@@ -1025,6 +1061,50 @@ def results_dataset(res: BandResults, out: WheelOutputs, mob: xr.Dataset) -> xr.
                          "(negative frequencies folded onto |f|)",
         axes="vertical downward (= wheel radial outward), lateral = wheel +z")
     return ds
+
+
+def packed_cross_spectra(modal: Sequence[np.ndarray], modal_modes: Sequence[np.ndarray],
+                         n_abs, mode_values) -> tuple[np.ndarray, dict]:
+    """The upper triangles of the band cross-spectral matrices ``modal[j]`` (model, band, a, a)
+    of the modes ``modal_modes[j]`` of |n| = ``n_abs[j]``, side by side on one axis ``pair``
+    (model, band, pair), and its coordinates ``pair_n``, ``pair_mode``, ``pair_mode2``."""
+    values, n_of, first, second = [], [], [], []
+    for block, keep, n in zip(modal, modal_modes, n_abs, strict=True):
+        i, j = np.triu_indices(keep.size)
+        values.append(block[:, :, i, j])
+        n_of.append(np.full(i.size, n))
+        first.append(np.asarray(mode_values)[keep[i]])
+        second.append(np.asarray(mode_values)[keep[j]])
+    coords = {
+        "pair_n": ("pair", np.concatenate(n_of), {
+            "units": "1", "long_name": "nodal diameters |n| of the cross-spectrum element"}),
+        "pair_mode": ("pair", np.concatenate(first), {
+            "units": "1", "long_name": "row mode of the cross-spectrum element"}),
+        "pair_mode2": ("pair", np.concatenate(second), {
+            "units": "1", "long_name": "column mode of the cross-spectrum element"})}
+    return np.concatenate(values, axis=-1), coords
+
+
+def cross_spectrum_matrices(response: xr.Dataset) -> xr.DataArray:
+    """The band cross-spectral matrices M (model, n, band, mode, mode2) of a response dataset
+    written with ``radiation.model: modal``: its packed upper triangles
+    (``modal_velocity_cross_spectrum``) completed by M_ji = conj(M_ij), zero for the modes a
+    harmonic does not hold."""
+    packed = response["modal_velocity_cross_spectrum"]
+    n_values = np.unique(packed["pair_n"].values)
+    modes = np.union1d(packed["pair_mode"].values, packed["pair_mode2"].values)
+    n_index = np.searchsorted(n_values, packed["pair_n"].values)
+    i = np.searchsorted(modes, packed["pair_mode"].values)
+    j = np.searchsorted(modes, packed["pair_mode2"].values)
+    values = packed.transpose("model", "band", "pair").values
+    out = np.zeros((values.shape[0], n_values.size, values.shape[1], modes.size, modes.size),
+                   complex)
+    out[:, n_index, :, j, i] = np.conj(values).transpose(2, 0, 1)
+    out[:, n_index, :, i, j] = values.transpose(2, 0, 1)
+    return xr.DataArray(out, dims=("model", "n", "band", "mode", "mode2"), coords={
+        "model": packed["model"].values, "n": n_values, "band": packed["band"].values,
+        "mode": modes, "mode2": modes}, attrs={"units": packed.attrs.get("units", ""),
+                                               "long_name": "band cross-spectral matrix M"})
 
 
 def track_mobility_function(params: Mapping, speed_kmh: float):

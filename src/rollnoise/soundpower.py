@@ -70,14 +70,35 @@ def efficiency_power(mean_square: xr.DataArray, sigma_radial: xr.DataArray,
     return rho0 * c0 * sigma * area * mean_square.sel(component=["radial", "axial"])
 
 
-def modal_power(cross_spectrum: xr.DataArray, resistance: xr.DataArray) -> xr.DataArray:
-    """W_n = 2 Re tr(R_n M_n) per band (W), component ``total``; R at the band centres."""
-    res = resistance.sel(n=cross_spectrum["n"].values).assign_coords(
-        band=cross_spectrum["band"].values)
-    # tr(R M) = Σ_ij R_ij M_ji
-    m = cross_spectrum.rename(mode="mode2_", mode2="mode").rename(mode2_="mode2")
-    w = 2.0 * (res * m).sum(("mode", "mode2")).real
-    return w.expand_dims(component=["total"], axis=-1)
+def modal_power(cross_spectrum: xr.DataArray, resistance: xr.DataArray, n_values
+                ) -> xr.DataArray:
+    """W_n = 2 Re tr(R_n M_n) (model, n, band, component ``total``) in W for |n| in
+    ``n_values``, from the packed upper triangles of M (response variable
+    ``modal_velocity_cross_spectrum``: the elements (pair_mode, pair_mode2) of |n| = pair_n)
+    and R (n, band, mode, mode2) at the band centres: tr(R M) = Σ_ij R_ji M_ij, with
+    M_ji = conj(M_ij) for the elements below the diagonal."""
+    m = cross_spectrum.transpose("model", "band", "pair").values
+    n_of, i, j = (cross_spectrum[c].values for c in ("pair_n", "pair_mode", "pair_mode2"))
+    res = resistance.transpose("n", "band", "mode", "mode2")
+
+    def position(dim, values):               # a dimension without coordinate: by position
+        return res.indexes[dim].get_indexer(values) if dim in res.indexes else np.asarray(values)
+
+    n_pos, i_pos, j_pos = position("n", n_of), position("mode", i), position("mode2", j)
+    if np.any(n_pos < 0) or np.any(i_pos < 0) or np.any(j_pos < 0):
+        raise ValueError("radiation: the radiation resistance lacks modes or harmonics of the "
+                         "response's cross-spectra; rebuild radiation.nc from the same modes.nc")
+    r = res.values
+    upper = (i != j)[None, :]
+    term = r[n_pos, :, j_pos, i_pos].T * m + np.where(
+        upper, r[n_pos, :, i_pos, j_pos].T * np.conj(m), 0.0)     # (model, band, pair)
+    per_n = (np.asarray(n_of)[:, None] == np.asarray(n_values)[None, :]).astype(float)
+    w = 2.0 * (term.real @ per_n)                                   # (model, band, n)
+    return xr.DataArray(w.transpose(0, 2, 1)[..., None], dims=("model", "n", "band",
+                                                               "component"),
+                        coords={"model": cross_spectrum["model"].values, "n": n_values,
+                                "band": cross_spectrum["band"].values,
+                                "component": ["total"]})
 
 
 def overall_bands(response: xr.Dataset) -> np.ndarray:
@@ -141,8 +162,8 @@ def swl_dataset(responses: Sequence[xr.Dataset], radiation: xr.Dataset, radiatio
             raise ValueError("response: no modal_velocity_cross_spectrum; rerun the response "
                              "stage with radiation.model: modal")
         resistance = at_band_centres(radiation["radiation_resistance"], centres)
-        power = xr.concat([modal_power(r["modal_velocity_cross_spectrum"], resistance)
-                           for r in responses], dim=speed)
+        power = xr.concat([modal_power(r["modal_velocity_cross_spectrum"], resistance,
+                                       n_needed) for r in responses], dim=speed)
     power = power.transpose("model", "speed_kmh", "band", "n", "component")
     band_power = power.sum(("n", "component"))
     # C order, as it is read back from swl.nc: LWA summed from the stored band powers (the
