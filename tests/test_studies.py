@@ -255,6 +255,37 @@ def test_a_variant_recomputes_the_stages_whose_slice_it_changes():
     assert plan.path("profile", None, None, wheel) == f"tests/data/tiny/wheels/{wheel}.yaml"
 
 
+def test_a_variant_computes_the_responses_of_the_wheels_it_compares_only():
+    """The shipped studies on the default config: the modal-radiation variant leaves out the
+    wheelset, which borrows the webs' efficiencies (its sound power is not compared, so its
+    modal responses would be read by nothing); a track variant recomputes every wheel."""
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    loaded = {name: studies.load_study(ROOT / f"config/studies/{name}.tsv", config,
+                                       ROOT / "config/wheels")
+              for name in ("radiation_model", "pad_stiffness")}
+    plan = studies.StudyPlan(config, loaded, "results")
+    wheels = config["study"]["wheels"]
+    assert plan.touches("radiation_model", "modal", "response", "wheelset")
+    assert plan.response_wheels("radiation_model", "modal", wheels) == \
+        [w for w in wheels if w != "wheelset"]
+    assert plan.response_wheels("pad_stiffness", "soft_100MN", wheels) == wheels
+    assert plan.response_wheels("radiation_model", "efficiency", wheels) == []
+
+
+@pytest.mark.workflow
+def test_the_modal_variant_of_the_default_study_plans_no_wheelset_response(tmp_path):
+    """Dry run of the shipped radiation-model study on the default config: the modal
+    variant's response jobs write the webs' files only."""
+    from workflow_helpers import copy_repo
+
+    repo = copy_repo(tmp_path)
+    jobs = dry_run(repo, "results/studies/radiation_model/comparison.csv")
+    outputs = [o for j in jobs if j.rule == "study_response_radiation_model_modal"
+               for o in j.output]
+    assert len(outputs) == 2 * 50
+    assert not [o for o in outputs if "/wheelset/" in o]
+
+
 def test_a_changed_slice_value_is_seen_by_the_plan():
     """Any value a stage's slice holds (here one the study tables do not name) makes a
     variant recompute the stage: nothing is listed twice."""

@@ -370,6 +370,13 @@ class StudyPlan:
                 if not (modal(self.config(study, v))
                         and borrows_efficiencies(self.config(study, v), wheel))]
 
+    def response_wheels(self, study: str, variant: str, wheels) -> list[str]:
+        """The wheels of ``wheels`` whose responses ``variant`` recomputes: those whose
+        response it changes and whose sound power the study compares (:meth:`compared`; no
+        other stage reads a variant's responses)."""
+        return [w for w in wheels if self.touches(study, variant, "response", w)
+                and variant in self.compared(study, w)]
+
     def total_wheels(self, study: str | None, variant: str | None, wheels) -> list[str]:
         """The wheels of ``wheels`` in the total rolling noise of ``variant`` (all of them for
         the main study, ``study`` None): those whose sound power the study compares."""

@@ -54,8 +54,9 @@ def study_benchmark(stage):
 
 
 def variant_response_wheels(study, variant):
-    """The wheels whose responses ``variant`` of ``study`` recomputes (StudyPlan.touches)."""
-    return [wheel for wheel in WHEELS if PLAN.touches(study, variant, "response", wheel)]
+    """The wheels whose responses ``variant`` of ``study`` recomputes
+    (StudyPlan.response_wheels)."""
+    return PLAN.response_wheels(study, variant, WHEELS)
 
 
 def variant_response_rules():
