@@ -236,13 +236,21 @@ def test_modal_cross_spectra_hold_the_modes_below_fmax_and_give_the_mean_squares
     m = ia.cross_spectrum_matrices(resp)
     np.testing.assert_array_equal(m.values, np.conj(m.values.swapaxes(-1, -2)))
     assert np.all(m.sel(n=[2, 3, 4], mode=2).values == 0)
+    # the power from the packed pairs, for any R (here neither Hermitian nor symmetric)
+    centres = resp["band_centre"].values
+    shape = (N_MAX + 1, centres.size, ring.sizes["mode"], ring.sizes["mode"])
+    r_any = xr.DataArray(RNG.standard_normal(shape) + 1j * RNG.standard_normal(shape),
+                         dims=("n", "band", "mode", "mode2"))
+    power = sw.modal_power(packed, r_any, resp["n"].values)
+    np.testing.assert_allclose(power.sel(component="total").transpose("model", "n", "band"),
+                               2 * np.einsum("nbij,knbji->knb", r_any.values, m.values).real,
+                               rtol=1e-12)
     for c in ia.COMPONENTS:
         gram = flagged[f"surface_gram_{c}"].transpose("n", "mode", "mode2").values
         trace = np.einsum("nij,knbji->knb", gram, m.values).real
         got = resp["mean_square_velocity"].sel(component=c).transpose("model", "n", "band")
         np.testing.assert_allclose(trace, got.values, rtol=1e-9,
                                    atol=1e-12 * float(got.max()))
-    centres = resp["band_centre"].values
     sigma = RNG.uniform(0.1, 1.0, (N_MAX + 1, centres.size))
     rad = _radiation(N_MAX, centres, sigma, sigma)
     gram = (flagged["surface_gram_radial"] + flagged["surface_gram_axial"]).values

@@ -89,9 +89,9 @@ def modal_power(cross_spectrum: xr.DataArray, resistance: xr.DataArray, n_values
         raise ValueError("radiation: the radiation resistance lacks modes or harmonics of the "
                          "response's cross-spectra; rebuild radiation.nc from the same modes.nc")
     r = res.values
-    upper = (i != j)[None, :]
+    off_diagonal = (i != j)[None, :]
     term = r[n_pos, :, j_pos, i_pos].T * m + np.where(
-        upper, r[n_pos, :, i_pos, j_pos].T * np.conj(m), 0.0)     # (model, band, pair)
+        off_diagonal, r[n_pos, :, i_pos, j_pos].T * np.conj(m), 0.0)   # (model, band, pair)
     per_n = (np.asarray(n_of)[:, None] == np.asarray(n_values)[None, :]).astype(float)
     w = 2.0 * (term.real @ per_n)                                   # (model, band, n)
     return xr.DataArray(w.transpose(0, 2, 1)[..., None], dims=("model", "n", "band",
