@@ -971,10 +971,12 @@ def band_nodes(w) -> list[tuple[int, np.ndarray, np.ndarray]]:
     """(band, nodes, weights) of every band with nodes in the weights ``w`` (band, node): a
     dense array or a scipy.sparse CSR matrix. A chunk of consecutive nodes of the adaptive
     rule touches one or two bands."""
-    if isinstance(w, np.ndarray):
-        return [(b, cols, w[b, cols]) for b in np.flatnonzero(w.any(axis=1))
-                for cols in [np.flatnonzero(w[b])]]
     out = []
+    if isinstance(w, np.ndarray):
+        for b in np.flatnonzero(w.any(axis=1)):
+            cols = np.flatnonzero(w[b])
+            out.append((b, cols, w[b, cols]))
+        return out
     for b in np.flatnonzero(np.diff(w.indptr)):
         lo, hi = w.indptr[b], w.indptr[b + 1]
         out.append((b, w.indices[lo:hi], w.data[lo:hi]))
