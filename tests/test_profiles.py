@@ -22,6 +22,26 @@ echo "local-$!"
 """
 
 
+def _cluster_profile(slurm: dict, directory, submit_cmd: str = "true") -> None:
+    """The SLURM profile with the generic cluster executor in its place (no SLURM in CI)."""
+    directory.mkdir(exist_ok=True)
+    local = {**slurm, "executor": "cluster-generic", "jobs": 2, "latency-wait": 5,
+             "seconds-between-status-checks": 1, "cluster-generic-submit-cmd": submit_cmd}
+    (directory / "config.yaml").write_text(yaml.safe_dump(local))
+
+
+def _requested(repo, profile, *targets) -> dict[str, set[tuple[int, int]]]:
+    """(mem_mb, runtime) of every job of a dry run under ``profile``, by rule."""
+    proc = snakemake(repo, "-n", "--workflow-profile", profile, "--configfile", TINY,
+                     "--", *targets)
+    out = {}
+    for rule, block in re.findall(r"^rule (\w+):\n(.*?)(?=^\S|\Z)", proc.stdout + proc.stderr,
+                                  re.M | re.S):
+        if m := re.search(r"resources: .*\bmem_mb=(\d+)\b.*\bruntime=(\d+)\b", block):
+            out.setdefault(rule, set()).add((int(m.group(1)), int(m.group(2))))
+    return out
+
+
 def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
     pytest.importorskip("snakemake_executor_plugin_cluster_generic")
     repo = copy_repo(tmp_path / "repo")
@@ -30,14 +50,11 @@ def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
     profile = tmp_path / "profile"
     profile.mkdir()
     (profile / "submit.sh").write_text(SUBMIT)
-    local = {**slurm, "executor": "cluster-generic", "jobs": 2, "latency-wait": 5,
-             "seconds-between-status-checks": 1,
-             "cluster-generic-submit-cmd":
-                 f"bash {profile / 'submit.sh'} {{rule}} {{resources.mem_mb}} "
-                 f"{{resources.runtime}} {{threads}}"}
-    (profile / "config.yaml").write_text(yaml.safe_dump(local))
+    _cluster_profile(slurm, profile, f"bash {profile / 'submit.sh'} {{rule}} "
+                                     f"{{resources.mem_mb}} {{resources.runtime}} {{threads}}")
 
     targets = ["results/straight_web/matrices.nc"]
+    planned = _requested(repo, profile, *targets)
     snakemake(repo, *targets, "--workflow-profile", profile, "--configfile", TINY)
     for t in targets:
         assert (repo / t).is_file(), t
@@ -46,11 +63,33 @@ def test_slurm_profile_runs_through_a_cluster_executor(tmp_path):
         rule, mem_mb, runtime, threads = line.split()
         submitted[rule] = (int(mem_mb), int(runtime), int(threads))
     assert set(submitted) == {"mesh", "matrices"}
-    # per-rule resources of the SLURM profile reach the executor, defaults elsewhere
+    # the requests of the plan reach the executor: the profile's defaults for the mesh, the
+    # rule's own resources for the matrices
     for rule, (mem_mb, runtime, _) in submitted.items():
-        want = {**slurm["default-resources"], **slurm.get("set-resources", {}).get(rule, {})}
-        assert (mem_mb, runtime) == (want["mem_mb"], want["runtime"]), rule
+        assert planned[rule] == {(mem_mb, runtime)}, rule
+    default = slurm["default-resources"]
+    assert submitted["mesh"][:2] == (default["mem_mb"], default["runtime"])
     assert submitted["matrices"][0] > submitted["mesh"][0]
+
+
+def test_a_study_rule_requests_the_resources_of_its_stage(tmp_path):
+    """A study's rules (use rule ... with) and a variant's response rule are other rules than
+    the stage's: their cluster jobs must still request the stage's memory and run time (the
+    wheelset's modes need more than the default), not the profile's defaults."""
+    pytest.importorskip("snakemake_executor_plugin_cluster_generic")
+    slurm = yaml.safe_load((ROOT / "profiles/slurm/config.yaml").read_text())
+    _cluster_profile(slurm, tmp_path / "profile")
+    requested = _requested(copy_repo(tmp_path / "repo"), tmp_path / "profile", "studies")
+    default = (slurm["default-resources"]["mem_mb"], slurm["default-resources"]["runtime"])
+    assert requested["modes"] != {default} and requested["response"] != {default}, requested
+    variant_responses = [r for r in requested if r.startswith("study_response_")]
+    assert variant_responses, sorted(requested)
+    for rule in variant_responses:
+        assert requested[rule] == requested["response"], rule
+    stages = [r for r in requested if r.startswith("study_") and r[6:] in requested]
+    assert {"study_modes", "study_matrices", "study_radiation"} <= set(stages), sorted(requested)
+    for rule in stages:
+        assert requested[rule] == requested[rule[6:]], rule
 
 
 def _rule_threads() -> dict[str, int]:

@@ -1,7 +1,10 @@
 # SLURM cluster: pip install snakemake-executor-plugin-slurm, then
 #   snakemake --workflow-profile profiles/slurm
-# Resources per rule; adjust the partition/account to your site (or set them on the command line:
-#   --default-resources slurm_partition=compute slurm_account=myproject).
+# Adjust the partition/account to your site here or on the command line:
+#   --default-resources slurm_partition=compute slurm_account=myproject
+# The stages that need more than the defaults below declare it themselves (RESOURCES in
+# workflow/rules/common.smk), and a study's rules request what their stage does; override
+# one rule here with set-resources, e.g.  set-resources: {modes: {mem_mb: 16000}}
 executor: slurm
 jobs: 100
 latency-wait: 60
@@ -12,9 +15,3 @@ rerun-triggers: [mtime, params, input, code]
 default-resources:
   mem_mb: 2000
   runtime: 20       # minutes
-set-resources:
-  matrices: {mem_mb: 4000, runtime: 20}
-  modes: {mem_mb: 8000, runtime: 30}
-  radiation: {mem_mb: 8000, runtime: 60}
-  mobility: {mem_mb: 2000, runtime: 10}
-  response: {mem_mb: 4000, runtime: 15}

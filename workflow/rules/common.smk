@@ -22,6 +22,19 @@ check_rail_radiation(config, source=CONFIG_SOURCES.where(["rail_radiation"]))
 compile_bytecode()  # the jobs' interpreters read it instead of compiling the library
 
 
+# What a cluster job of a stage requests beyond the profile's default-resources (memory in MB,
+# run time in minutes; a local run is limited by them only under --resources). Declared on the
+# stage rules, so a study's rules (use rule ... with) and a variant's response rule request the
+# same as the main study's; profiles/slurm may override per rule (set-resources).
+RESOURCES = {
+    "matrices": {"mem_mb": 4000, "runtime": 20},
+    "modes": {"mem_mb": 8000, "runtime": 30},
+    "radiation": {"mem_mb": 8000, "runtime": 60},
+    "mobility": {"mem_mb": 2000, "runtime": 10},
+    "response": {"mem_mb": 4000, "runtime": 15},
+}
+
+
 # every wildcard of the workflow: one path component each (keeps the rules unambiguous)
 wildcard_constraints:
     wheel="[A-Za-z0-9_-]+",

@@ -13,5 +13,7 @@ rule matrices:
         "logs/matrices/{wheel}.log",
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
+    resources:
+        **RESOURCES["matrices"],
     script:
         "../scripts/matrices.py"

@@ -37,6 +37,8 @@ rule mobility:
         "logs/mobility/{wheel}_{speed}.log",
     # cached between workflows (--cache); Snakemake forbids benchmark: here, the log has timing
     cache: True
+    resources:
+        **RESOURCES["mobility"],
     script:
         "../scripts/mobility.py"
 

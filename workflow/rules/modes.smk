@@ -19,6 +19,8 @@ rule modes:
     priority: 10
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
+    resources:
+        **RESOURCES["modes"],
     script:
         "../scripts/modes.py"
 

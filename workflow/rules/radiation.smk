@@ -19,6 +19,8 @@ rule radiation:
         "logs/radiation/{wheel}.log",
     # no benchmark directive: Snakemake forbids it on cached rules; the log records the time
     cache: True
+    resources:
+        **RESOURCES["radiation"],
     script:
         "../scripts/radiation.py"
 

@@ -18,6 +18,8 @@ rule response:
     cache: True
     log:
         "logs/response/{speed}.log",
+    resources:
+        **RESOURCES["response"],
     script:
         "../scripts/response.py"
 

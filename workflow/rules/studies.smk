@@ -69,6 +69,8 @@ for _name, _study, _variant, _wheels in variant_response_rules():
         wildcard_constraints:
             study=re.escape(_study),
             variant=re.escape(_variant),
+        resources:
+            **RESOURCES["response"],
         cache: True
         log: "logs/studies/{study}/{variant}/response/{speed}.log"
         script:
